@@ -1,0 +1,1 @@
+"""Lockstep conductor, batch (in-process) engine and graph launcher."""

@@ -1,0 +1,1 @@
+"""Run summaries: pure functions of the recorded message stream (graph and batch alike)."""
