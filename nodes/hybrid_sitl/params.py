@@ -24,7 +24,8 @@ from hybrid_sitl.models.errors import ParameterError
 
 ALL_NODES = "/**"
 # Keys every node accepts from the ROS side and that are not physics parameters.
-ROS_KEYS = frozenset({"use_sim_time", "step_s", "seed", "qos_overrides"})
+ROS_KEYS = frozenset({"use_sim_time", "step_s", "seed", "qos_overrides", "component_class",
+                      "lockstep_graph"})
 
 
 class ScenarioError(Exception):

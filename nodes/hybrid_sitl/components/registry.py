@@ -18,7 +18,16 @@ COMPONENTS: dict[str, str] = {
 ORDER = ("flight_computer", "acs_controller", "oxidiser_feed", "motor", "vehicle")
 
 
-def component_class(node: str) -> type[Component]:
-    """The component class run by ``node``."""
-    module, _, cls = COMPONENTS[node].partition(":")
+def component_class(node: str, override: str | None = None) -> type[Component]:
+    """The component class run by ``node``; ``override`` ('module:Class') brings your own."""
+    spec = override or COMPONENTS[node]
+    module, _, cls = spec.partition(":")
     return getattr(importlib.import_module(module), cls)
+
+
+def node_component(node: str, section: dict) -> type[Component] | None:
+    """The component class a scenario section runs: ours by name, or its ``component_class``."""
+    override = section.get("component_class")
+    if override is None and node not in COMPONENTS:
+        return None
+    return component_class(node, override)

@@ -1,0 +1,699 @@
+"""flight_computer: the simulated avionics (estimator, phases, ignition, aborts, recovery).
+
+Reads only what real avionics read: the ``/sensors/*`` topics and its four services. Never
+truth (``/vehicle/odom`` is not subscribed).
+
+Subscribes (all SPORADIC, any rate, several or no messages per step, ordered by stamp):
+- ``/sensors/imu`` sensor_msgs/Imu: ``linear_acceleration`` specific force FLU [m/s^2]
+  (+9.81 on x at rest on a vertical pad), ``angular_velocity`` FLU [rad/s].
+- ``/sensors/baro`` sensor_msgs/FluidPressure: static pressure [Pa], turned into altitude
+  with US76 (``models.estimator.pressure_altitude_m``) and zeroed on the pad.
+- ``/sensors/gps`` sensor_msgs/NavSatFix: accepted, not used by the estimator (yet).
+- ``/sensors/tank_pressure``, ``/sensors/chamber_pressure`` FluidPressure [Pa].
+
+Publishes:
+- ``/fc/valve_cmd`` ValveCommand ``position`` [1], ``/fc/igniter_cmd`` IgniterCommand
+  ``fire``: at step 0 (closed, off) and whenever they change.
+- ``/fc/recovery_cmd`` RecoveryCommand ``stage`` (DROGUE=1, MAIN=2): once per deployment
+  (nothing at step 0: the message has no "no stage" value).
+- ``/fc/events`` FlightEvent (names in ``components.flight_phases``), ``/fc/state``
+  FlightState every step.
+
+Services (the ROS node wraps these methods as std_srvs/Trigger): ``arm``, ``disarm``,
+``launch``, ``abort``, each ``(t_ns) -> (success, message)``; the effect is published at the
+next step. Interlocks: arm only on the pad, disarm only when armed, launch only when armed,
+abort from ARMED through COAST; a refusal says why.
+
+Parameters (``Params``; all SI): ``countdown`` (``manual``, ``arm_time_s``,
+``launch_time_s``), ``ignition`` (Stanford Table 1 sequence: igniter at 0, valve at
+``valve_delay_s`` = 0.3 s; ``timeout_s`` after the valve opens for the chamber pressure to
+pass ``chamber_pressure_threshold_pa``; launch detection), ``aborts`` (over-pressure limits,
+tilt limit during powered flight), ``recovery`` (drogue at apogee, main at
+``main_altitude_m`` = 457.2 m = 1500 ft, landing detection), ``estimator`` (the Kalman
+filter noise model, ``models.estimator.KalmanParams``), ``mission`` (``kind``: "flight" or
+"static_fire"; burnout detection; static-fire burn end).
+
+Design notes:
+- The pad calibration (mean specific force -> levelled attitude and the accelerometer
+  offset, mean gyro -> gyro bias, mean pressure altitude -> pad zero) runs until the valve
+  opens; from then on the gyros are integrated and the zero is frozen.
+- Abort: valve closed, igniter off, ``ABORT`` event with the reason. An abort on the ground
+  ends there. In flight the phase stays ABORT while the recovery track continues: drogue at
+  apogee (lowest dynamic pressure, the safe moment), main at its altitude, landing.
+- Static fire: the same countdown and ignition sequence; the FC never leaves the ground
+  phases. The valve closes at ``mission.static_fire_burn_s`` after valve opening if that is
+  > 0, otherwise when the chamber pressure falls below ``mission.burnout_pressure_fraction``
+  of its peak (liquid depletion); then ``BURNOUT``, ``VALVE_CLOSED``,
+  ``STATIC_FIRE_COMPLETE`` and the phase returns to PAD, disarmed.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+from typing import Any, Literal
+
+from hybrid_sitl.components import flight_phases as fp
+from hybrid_sitl.components.base import Component, Inputs, Outputs, header
+from hybrid_sitl.components.flight_phases import Debounce, Phase, WindowSlope
+from hybrid_sitl.models import attitude_estimator as att
+from hybrid_sitl.models import estimator as est
+from hybrid_sitl.models.errors import require, require_non_negative, require_positive
+from hybrid_sitl.timebase import ns_to_s
+from hybrid_sitl.topics import (
+    BARO,
+    CHAMBER_PRESSURE,
+    FC_EVENTS,
+    FC_STATE,
+    GPS,
+    IGNITER_CMD,
+    IMU,
+    RECOVERY_CMD,
+    TANK_PRESSURE,
+    VALVE_CMD,
+)
+
+DROGUE_STAGE = 1
+MAIN_STAGE = 2
+
+
+@dataclass(frozen=True, slots=True)
+class CountdownParams:
+    """Automatic countdown (``manual`` false) or wait for /fc/arm and /fc/launch."""
+
+    manual: bool = False
+    arm_time_s: float = 1.0
+    launch_time_s: float = 3.0
+
+    def __post_init__(self) -> None:
+        require_non_negative("arm_time_s", self.arm_time_s)
+        require(self.launch_time_s > self.arm_time_s, "launch_time_s", self.launch_time_s,
+                f"must be > arm_time_s ({self.arm_time_s:g} s)")
+
+
+@dataclass(frozen=True, slots=True)
+class IgnitionParams:
+    """Ignition sequence (Stanford Table 1: matches at 0.0 s, valve at 0.3 s) and liftoff.
+
+    ``timeout_s`` counts from the valve opening; ``confirm_s`` is how long the chamber
+    pressure must stay above the threshold. Liftoff: axial specific force above
+    ``launch_accel_m_s2`` for ``launch_hold_s``, or estimated altitude above
+    ``launch_altitude_m``.
+    """
+
+    valve_delay_s: float = 0.3
+    igniter_on_s: float = 2.0
+    timeout_s: float = 1.0
+    chamber_pressure_threshold_pa: float = 5.0e5
+    confirm_s: float = 0.02
+    valve_open_position: float = 1.0
+    launch_accel_m_s2: float = 14.0
+    launch_hold_s: float = 0.05
+    launch_altitude_m: float = 10.0
+
+    def __post_init__(self) -> None:
+        for name in ("valve_delay_s", "confirm_s", "launch_hold_s"):
+            require_non_negative(name, getattr(self, name))
+        for name in ("igniter_on_s", "timeout_s", "chamber_pressure_threshold_pa",
+                     "launch_altitude_m"):
+            require_positive(name, getattr(self, name))
+        require(0.0 < self.valve_open_position <= 1.0, "valve_open_position",
+                self.valve_open_position, "must be in (0, 1]")
+        require(self.launch_accel_m_s2 > est.G0_M_S2, "launch_accel_m_s2",
+                self.launch_accel_m_s2, f"must be > {est.G0_M_S2} (1 g is read at rest)")
+
+
+@dataclass(frozen=True, slots=True)
+class AbortParams:
+    """Abort limits: over-pressure (any phase from ARMED on) and tilt (powered flight)."""
+
+    chamber_pressure_limit_pa: float = 60.0e5
+    tank_pressure_limit_pa: float = 80.0e5
+    overpressure_hold_s: float = 0.02
+    tilt_limit_rad: float = math.radians(30.0)
+    tilt_hold_s: float = 0.05
+
+    def __post_init__(self) -> None:
+        require_positive("chamber_pressure_limit_pa", self.chamber_pressure_limit_pa)
+        require_positive("tank_pressure_limit_pa", self.tank_pressure_limit_pa)
+        require_non_negative("overpressure_hold_s", self.overpressure_hold_s)
+        require_non_negative("tilt_hold_s", self.tilt_hold_s)
+        require(0.0 < self.tilt_limit_rad < math.pi, "tilt_limit_rad", self.tilt_limit_rad,
+                "must be in (0, pi)")
+
+
+@dataclass(frozen=True, slots=True)
+class RecoveryParams:
+    """Drogue at apogee, main at ``main_altitude_m`` above the pad, landing detection.
+
+    Apogee: estimated vertical velocity <= 0 for ``apogee_hold_s``. Main: estimated
+    altitude <= ``main_altitude_m`` while descending, at least ``main_min_delay_s`` after
+    the drogue. Landed: the least-squares slope of the barometric altitude over the last
+    ``landed_hold_s`` below ``landed_speed_m_s`` in magnitude, and |specific force| within
+    ``landed_accel_tolerance_m_s2`` of g for ``landed_hold_s`` (at rest, not free fall).
+    """
+
+    main_altitude_m: float = 457.2
+    drogue_delay_s: float = 0.0
+    main_min_delay_s: float = 1.0
+    apogee_hold_s: float = 0.05
+    landed_speed_m_s: float = 1.0
+    landed_accel_tolerance_m_s2: float = 1.5
+    landed_hold_s: float = 2.0
+
+    def __post_init__(self) -> None:
+        require_positive("main_altitude_m", self.main_altitude_m)
+        for name in ("drogue_delay_s", "main_min_delay_s", "apogee_hold_s"):
+            require_non_negative(name, getattr(self, name))
+        for name in ("landed_speed_m_s", "landed_accel_tolerance_m_s2", "landed_hold_s"):
+            require_positive(name, getattr(self, name))
+
+
+@dataclass(frozen=True, slots=True)
+class EstimatorParams:
+    """Vertical Kalman filter noise model and the gravity the FC assumes.
+
+    Up to apogee the filter input is the specific force rotated to ENU by the gyro attitude.
+    From apogee on it is ``|f| - g``: under a parachute (or tumbling) the non-gravitational
+    force is drag along the nearly vertical velocity, so its magnitude gives the vertical
+    acceleration without trusting an attitude that chute opening and tumbling (gyro
+    saturation) may have spoiled. ``descent_accel_noise_density_m_s2_rthz`` replaces the
+    input noise density then, to cover the horizontal part of the drag.
+    """
+
+    kalman: est.KalmanParams = field(default_factory=est.KalmanParams)
+    descent_accel_noise_density_m_s2_rthz: float = 1.0
+    gravity_m_s2: float = est.G0_M_S2
+
+    def __post_init__(self) -> None:
+        require_positive("descent_accel_noise_density_m_s2_rthz",
+                         self.descent_accel_noise_density_m_s2_rthz)
+        require(9.7 <= self.gravity_m_s2 <= 9.9, "gravity_m_s2", self.gravity_m_s2,
+                "must be in [9.7, 9.9]")
+
+
+@dataclass(frozen=True, slots=True)
+class MissionParams:
+    """Flight or static fire, and burnout detection (both missions).
+
+    Burnout: chamber pressure below ``burnout_pressure_fraction`` of its peak, or (flight)
+    axial specific force below ``burnout_accel_m_s2``, for ``burnout_hold_s``, at least
+    ``min_burn_s`` after ignition. Static fire: ``static_fire_burn_s`` > 0 closes the valve
+    that long after it opened; 0 closes it at burnout.
+    """
+
+    kind: Literal["flight", "static_fire"] = "flight"
+    static_fire_burn_s: float = 0.0
+    burnout_pressure_fraction: float = 0.4
+    burnout_accel_m_s2: float = 2.0
+    burnout_hold_s: float = 0.1
+    min_burn_s: float = 0.5
+
+    def __post_init__(self) -> None:
+        require_non_negative("static_fire_burn_s", self.static_fire_burn_s)
+        require(0.0 < self.burnout_pressure_fraction < 1.0, "burnout_pressure_fraction",
+                self.burnout_pressure_fraction, "must be in (0, 1)")
+        require(self.burnout_accel_m_s2 < est.G0_M_S2, "burnout_accel_m_s2",
+                self.burnout_accel_m_s2, f"must be < {est.G0_M_S2}")
+        require_non_negative("burnout_hold_s", self.burnout_hold_s)
+        require_non_negative("min_burn_s", self.min_burn_s)
+
+
+@dataclass(frozen=True, slots=True)
+class Params:
+    """All flight-computer parameters (nested groups map to nested YAML)."""
+
+    countdown: CountdownParams = field(default_factory=CountdownParams)
+    ignition: IgnitionParams = field(default_factory=IgnitionParams)
+    aborts: AbortParams = field(default_factory=AbortParams)
+    recovery: RecoveryParams = field(default_factory=RecoveryParams)
+    estimator: EstimatorParams = field(default_factory=EstimatorParams)
+    mission: MissionParams = field(default_factory=MissionParams)
+
+    def __post_init__(self) -> None:
+        require(self.aborts.chamber_pressure_limit_pa
+                > self.ignition.chamber_pressure_threshold_pa,
+                "aborts.chamber_pressure_limit_pa", self.aborts.chamber_pressure_limit_pa,
+                "must be > ignition.chamber_pressure_threshold_pa "
+                f"({self.ignition.chamber_pressure_threshold_pa:g} Pa)")
+
+
+def _vec(d: dict[str, Any]) -> tuple[float, float, float]:
+    return float(d["x"]), float(d["y"]), float(d["z"])
+
+
+class FlightComputer(Component):
+    """The simulated flight computer. See the module docstring for the I/O contract."""
+
+    name = "flight_computer"
+    subscribes = (IMU, BARO, GPS, TANK_PRESSURE, CHAMBER_PRESSURE)
+    publishes = (VALVE_CMD, IGNITER_CMD, RECOVERY_CMD, FC_EVENTS, FC_STATE)
+    Params = Params
+
+    # ---------------------------------------------------------------- lifecycle
+    def reset(self) -> None:
+        """Back to the pad, disarmed, valve closed, calibration restarted."""
+        p = self.params
+        self.track = Phase.PAD
+        self.aborted = False
+        self.abort_reason = ""
+        self.armed = False
+        self.static_fire_done = False
+        self._events: list[tuple[str, str]] = []
+        self._t_now_s = 0.0
+        self._first_step = True
+        self._auto_arm_done = False
+        self._auto_launch_done = False
+        # command state and what was last published
+        self.valve_position = 0.0
+        self.igniter_fire = False
+        self._sent_valve: float | None = None
+        self._sent_igniter: bool | None = None
+        self._recovery_out: list[int] = []
+        self.drogue_deployed = False
+        self.main_deployed = False
+        # sequence times [s] (None: not yet)
+        self.t_sequence_s: float | None = None
+        self.t_valve_open_s: float | None = None
+        self.t_ignition_s: float | None = None
+        self.t_liftoff_s: float | None = None
+        self.t_apogee_s: float | None = None
+        self.t_drogue_s: float | None = None
+        # pad calibration
+        self._calibrating = True
+        self._n_imu = 0
+        self._sum_f = [0.0, 0.0, 0.0]
+        self._sum_w = [0.0, 0.0, 0.0]
+        self._n_baro = 0
+        self._sum_alt = 0.0
+        self._pad_alt_m: float | None = None
+        self._gyro_bias = (0.0, 0.0, 0.0)
+        # estimator state
+        self.q = att.IDENTITY
+        self.kf = est.initial_state(p.estimator.kalman)
+        self._kalman = p.estimator.kalman
+        self._kalman_descent = dataclasses.replace(
+            p.estimator.kalman,
+            accel_noise_density_m_s2_rthz=p.estimator.descent_accel_noise_density_m_s2_rthz)
+        self._t_filter_s: float | None = None
+        self._t_imu_s: float | None = None
+        self._omega_prev = (0.0, 0.0, 0.0)
+        self._accel_up = 0.0
+        self._axial_m_s2 = 0.0
+        self._f_norm_m_s2 = p.estimator.gravity_m_s2
+        self.apogee_estimate_m = 0.0
+        self.chamber_pa = math.nan
+        self.tank_pa = math.nan
+        self._chamber_peak_pa = 0.0
+        # detectors
+        r, ig, ab, mi = p.recovery, p.ignition, p.aborts, p.mission
+        self._ign_db = Debounce(ig.confirm_s)
+        self._launch_db = Debounce(ig.launch_hold_s)
+        self._pc_over_db = Debounce(ab.overpressure_hold_s)
+        self._pt_over_db = Debounce(ab.overpressure_hold_s)
+        self._tilt_db = Debounce(ab.tilt_hold_s)
+        self._burn_pc_db = Debounce(mi.burnout_hold_s)
+        self._burn_acc_db = Debounce(mi.burnout_hold_s)
+        self._apogee_db = Debounce(r.apogee_hold_s)
+        self._landed_db = Debounce(r.landed_hold_s)
+        self._baro_slope = WindowSlope(r.landed_hold_s)
+
+    @property
+    def phase(self) -> Phase:
+        """The published phase: ABORT after an abort, otherwise the nominal track."""
+        return Phase.ABORT if self.aborted else self.track
+
+    @property
+    def static_fire(self) -> bool:
+        """True on a test stand (no vehicle)."""
+        return self.params.mission.kind == "static_fire"
+
+    def finished(self) -> bool:
+        """Landed, static fire complete, or aborted on the ground with the valve closed."""
+        if self.track == Phase.LANDED or self.static_fire_done:
+            return True
+        return self.aborted and self.t_liftoff_s is None and self.valve_position == 0.0
+
+    # ---------------------------------------------------------------- services
+    def arm(self, t_ns: int) -> tuple[bool, str]:
+        """/fc/arm."""
+        ok, msg = fp.check_arm(self.track, self.aborted)
+        if ok and self.static_fire_done:
+            ok, msg = False, "refused: static fire complete; reset the run to fire again"
+        if ok:
+            self.track = Phase.ARMED
+            self.armed = True
+            self._emit(fp.ARMED, "armed on the pad")
+        return ok, msg
+
+    def disarm(self, t_ns: int) -> tuple[bool, str]:
+        """/fc/disarm."""
+        ok, msg = fp.check_disarm(self.track, self.aborted)
+        if ok:
+            self.track = Phase.PAD
+            self.armed = False
+            self._emit(fp.DISARMED, "disarmed by command")
+        return ok, msg
+
+    def launch(self, t_ns: int) -> tuple[bool, str]:
+        """/fc/launch: start the ignition sequence (igniter now, valve after the delay)."""
+        ok, msg = fp.check_launch(self.track, self.aborted)
+        if ok:
+            self.track = Phase.IGNITION
+            self.t_sequence_s = ns_to_s(t_ns)
+            self.igniter_fire = True
+            self._emit(fp.LAUNCH_COMMANDED, "ignition sequence started")
+            self._emit(fp.IGNITER_FIRED, "igniter energised")
+        return ok, msg
+
+    def abort(self, t_ns: int) -> tuple[bool, str]:
+        """/fc/abort."""
+        ok, msg = fp.check_abort(self.track, self.aborted)
+        if ok:
+            self._abort("commanded by /fc/abort")
+        return ok, msg
+
+    # ---------------------------------------------------------------- step
+    def step(self, t_ns: int, inputs: Inputs) -> Outputs:
+        """Process last step's sensor messages, run the phase logic, publish."""
+        t = ns_to_s(t_ns)
+        self._t_now_s = t
+        self._process_motion(inputs)
+        self._process_pressures(inputs)
+        if not self.params.countdown.manual:
+            self._countdown(t_ns, t)
+        self._sequence(t)
+        self._flight_logic(t)
+        return self._outputs(t_ns, t)
+
+    # ---------------------------------------------------------------- internals
+    def _emit(self, name: str, detail: str = "") -> None:
+        self._events.append((name, detail))
+
+    def _set_valve(self, position: float) -> None:
+        if position != self.valve_position:
+            self.valve_position = position
+            self._emit(fp.VALVE_OPENED if position > 0.0 else fp.VALVE_CLOSED,
+                       f"valve set to {position:g}")
+
+    def _abort(self, reason: str) -> None:
+        self.aborted = True
+        self.abort_reason = reason
+        self._emit(fp.ABORT, reason)
+        self._set_valve(0.0)
+        self.igniter_fire = False
+        if self.track == Phase.POWERED:
+            self.track = Phase.COAST
+        if self.t_liftoff_s is None:
+            self.armed = False
+
+    def _countdown(self, t_ns: int, t: float) -> None:
+        c = self.params.countdown
+        # A step already taken by a service call (armed early, launched early) is skipped.
+        if not self._auto_arm_done and t >= c.arm_time_s - 1e-12:
+            self._auto_arm_done = True
+            if self.track == Phase.PAD or self.aborted:
+                ok, msg = self.arm(t_ns)
+                if not ok:
+                    self._emit(fp.COUNTDOWN_HOLD, f"countdown arm {msg}")
+        if not self._auto_launch_done and t >= c.launch_time_s - 1e-12:
+            self._auto_launch_done = True
+            if self.track in (Phase.PAD, Phase.ARMED) or self.aborted:
+                ok, msg = self.launch(t_ns)
+                if not ok:
+                    self._emit(fp.COUNTDOWN_HOLD, f"countdown launch {msg}")
+
+    # ---- sensors
+    def _process_motion(self, inputs: Inputs) -> None:
+        samples: list[tuple[int, int, dict[str, Any]]] = []
+        for msg in inputs.get(IMU, ()):
+            samples.append((int(msg["header"]["stamp"]), 0, msg))
+        for msg in inputs.get(BARO, ()):
+            samples.append((int(msg["header"]["stamp"]), 1, msg))
+        samples.sort(key=lambda s: (s[0], s[1]))
+        for stamp_ns, kind, msg in samples:
+            ts = ns_to_s(stamp_ns)
+            if kind == 0:
+                self._on_imu(ts, _vec(msg["linear_acceleration"]), _vec(msg["angular_velocity"]))
+            else:
+                self._on_baro(ts, float(msg["fluid_pressure"]))
+
+    def _predict_to(self, ts: float) -> None:
+        if self._t_filter_s is not None and ts > self._t_filter_s:
+            kp = self._kalman if self.t_apogee_s is None else self._kalman_descent
+            self.kf = est.predict(self.kf, self._accel_up, ts - self._t_filter_s, kp)
+        if self._t_filter_s is None or ts > self._t_filter_s:
+            self._t_filter_s = ts
+
+    def _on_imu(self, ts: float, f: tuple[float, float, float],
+                w: tuple[float, float, float]) -> None:
+        if self._calibrating:
+            self._n_imu += 1
+            for i in range(3):
+                self._sum_f[i] += f[i]
+                self._sum_w[i] += w[i]
+            self.q = att.level_quaternion([s / self._n_imu for s in self._sum_f])
+        elif self._t_imu_s is not None and ts > self._t_imu_s:
+            b = self._gyro_bias
+            omega = tuple(0.5 * (self._omega_prev[i] + w[i]) - b[i] for i in range(3))
+            self.q = att.integrate_gyro(self.q, omega, ts - self._t_imu_s)
+        self._t_imu_s = ts
+        self._omega_prev = w
+        self._predict_to(ts)
+        g = self.params.estimator.gravity_m_s2
+        self._axial_m_s2 = f[0]
+        self._f_norm_m_s2 = math.sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2])
+        if self.t_apogee_s is None:
+            self._accel_up = att.rotate_to_world(self.q, f)[2] - g
+        else:
+            self._accel_up = self._f_norm_m_s2 - g
+
+    def _on_baro(self, ts: float, pressure_pa: float) -> None:
+        if pressure_pa <= 0.0 or not math.isfinite(pressure_pa):
+            return
+        alt = est.pressure_altitude_m(pressure_pa)
+        if self._calibrating:
+            self._n_baro += 1
+            self._sum_alt += alt
+            self._pad_alt_m = self._sum_alt / self._n_baro
+        if self._pad_alt_m is None:
+            return
+        self._predict_to(ts)
+        self.kf = est.update_altitude(self.kf, alt - self._pad_alt_m,
+                                      self.params.estimator.kalman)
+        if self.t_liftoff_s is not None:
+            self.apogee_estimate_m = max(self.apogee_estimate_m, self.kf.altitude_m)
+        if self.track in (Phase.DROGUE, Phase.MAIN):
+            self._baro_slope.add(ts, alt - self._pad_alt_m)
+
+    def _finish_calibration(self) -> None:
+        """Freeze the pad zero, gyro bias and levelled attitude; restart the filter."""
+        if not self._calibrating:
+            return
+        self._calibrating = False
+        kp = self.params.estimator.kalman
+        bias = 0.0
+        if self._n_imu:
+            mean_f = [s / self._n_imu for s in self._sum_f]
+            self._gyro_bias = tuple(s / self._n_imu for s in self._sum_w)
+            self.q = att.level_quaternion(mean_f)
+            bias = math.sqrt(sum(c * c for c in mean_f)) - self.params.estimator.gravity_m_s2
+        alt_sigma = kp.baro_noise_m / math.sqrt(max(self._n_baro, 1))
+        self.kf = est.initial_state(kp, 0.0, 0.0, bias, altitude_sigma_m=alt_sigma)
+
+    def _process_pressures(self, inputs: Inputs) -> None:
+        ab = self.params.aborts
+        checking = (not self.aborted and self.track in fp.ABORTABLE)
+        for msg in inputs.get(TANK_PRESSURE, ()):
+            self.tank_pa = float(msg["fluid_pressure"])
+            ts = ns_to_s(int(msg["header"]["stamp"]))
+            if checking and self._pt_over_db.update(self.tank_pa > ab.tank_pressure_limit_pa, ts):
+                self._abort(f"tank over-pressure: {self.tank_pa:.0f} Pa > "
+                            f"{ab.tank_pressure_limit_pa:.0f} Pa")
+                checking = False
+        for msg in inputs.get(CHAMBER_PRESSURE, ()):
+            self.chamber_pa = float(msg["fluid_pressure"])
+            ts = ns_to_s(int(msg["header"]["stamp"]))
+            if self.t_ignition_s is not None:
+                self._chamber_peak_pa = max(self._chamber_peak_pa, self.chamber_pa)
+            over = self.chamber_pa > ab.chamber_pressure_limit_pa
+            if checking and self._pc_over_db.update(over, ts):
+                self._abort(f"chamber over-pressure: {self.chamber_pa:.0f} Pa > "
+                            f"{ab.chamber_pressure_limit_pa:.0f} Pa")
+                checking = False
+            ig = self.params.ignition
+            lit = self.chamber_pa > ig.chamber_pressure_threshold_pa
+            if (self.t_valve_open_s is not None and self.t_ignition_s is None
+                    and not self.aborted and self._ign_db.update(lit, ts)):
+                self.t_ignition_s = self._t_now_s
+                self._chamber_peak_pa = self.chamber_pa
+                self._emit(fp.IGNITION, f"chamber pressure {self.chamber_pa:.0f} Pa")
+
+    # ---- ignition sequence and static fire
+    def _sequence(self, t: float) -> None:
+        ig, mi = self.params.ignition, self.params.mission
+        if (self.igniter_fire and self.t_sequence_s is not None
+                and t >= self.t_sequence_s + ig.igniter_on_s - 1e-12):
+            self.igniter_fire = False
+        if self.track != Phase.IGNITION or self.aborted or self.t_sequence_s is None:
+            return
+        if self.t_valve_open_s is None:
+            if t >= self.t_sequence_s + ig.valve_delay_s - 1e-12:
+                self._finish_calibration()
+                self.t_valve_open_s = t
+                self._set_valve(ig.valve_open_position)
+            return
+        if (self.t_ignition_s is None and self.t_liftoff_s is None
+                and t >= self.t_valve_open_s + ig.timeout_s - 1e-12):
+            self._abort(f"no ignition: chamber pressure {self.chamber_pa:.0f} Pa did not pass "
+                        f"{ig.chamber_pressure_threshold_pa:.0f} Pa within {ig.timeout_s:g} s "
+                        "of valve opening")
+            return
+        if not self.static_fire:
+            return
+        burn_end = (mi.static_fire_burn_s > 0.0
+                    and t >= self.t_valve_open_s + mi.static_fire_burn_s - 1e-12)
+        if burn_end or self._burnout(t, use_accel=False):
+            why = "configured burn end" if burn_end else "chamber pressure fell"
+            self._emit(fp.BURNOUT, why)
+            self._set_valve(0.0)
+            self.igniter_fire = False
+            self.track = Phase.PAD
+            self.armed = False
+            self.static_fire_done = True
+            self._emit(fp.STATIC_FIRE_COMPLETE, f"valve closed ({why}); disarmed")
+
+    def _burnout(self, t: float, use_accel: bool) -> bool:
+        mi = self.params.mission
+        if self.t_ignition_s is None and self.t_liftoff_s is None:
+            return False
+        t0 = self.t_ignition_s if self.t_ignition_s is not None else self.t_liftoff_s
+        if t - t0 < mi.min_burn_s:
+            return False
+        low_pc = (math.isfinite(self.chamber_pa) and self._chamber_peak_pa > 0.0
+                  and self.chamber_pa < mi.burnout_pressure_fraction * self._chamber_peak_pa)
+        by_pc = self._burn_pc_db.update(low_pc, t)
+        by_acc = use_accel and self._burn_acc_db.update(
+            self._axial_m_s2 < mi.burnout_accel_m_s2, t)
+        return by_pc or by_acc
+
+    # ---- flight
+    def _flight_logic(self, t: float) -> None:
+        if self.static_fire:
+            return
+        kf, r = self.kf, self.params.recovery
+        if self.track == Phase.IGNITION and self.t_valve_open_s is not None:
+            ig = self.params.ignition
+            accel = self._launch_db.update(self._axial_m_s2 > ig.launch_accel_m_s2, t)
+            if accel or kf.altitude_m > ig.launch_altitude_m:
+                self.t_liftoff_s = t
+                self.track = Phase.POWERED
+                self._apogee_db.reset()
+                why = "axial acceleration" if accel else "altitude"
+                self._emit(fp.LAUNCH_DETECTED, f"by {why}")
+            return
+        if self.track == Phase.POWERED:
+            ab = self.params.aborts
+            tilt = att.tilt_rad(self.q)
+            if not self.aborted and self._tilt_db.update(tilt > ab.tilt_limit_rad, t):
+                self._abort(f"tilt {math.degrees(tilt):.1f} deg > "
+                            f"{math.degrees(ab.tilt_limit_rad):.1f} deg in powered flight")
+                return
+            if self._burnout(t, use_accel=True):
+                self.track = Phase.COAST
+                self._emit(fp.BURNOUT, f"at estimated altitude {kf.altitude_m:.1f} m")
+            elif self._apogee(t):
+                self._emit(fp.BURNOUT, "inferred at apogee")
+                self._enter_apogee(t)
+            return
+        if self.track == Phase.COAST:
+            if self._apogee(t):
+                self._enter_apogee(t)
+            return
+        if self.track == Phase.APOGEE:
+            if t >= self.t_apogee_s + r.drogue_delay_s - 1e-12:
+                self._deploy(DROGUE_STAGE)
+                self.track = Phase.DROGUE
+            return
+        if self.track == Phase.DROGUE:
+            if (kf.altitude_m <= r.main_altitude_m and kf.vertical_velocity_m_s < 0.0
+                    and t >= self.t_drogue_s + r.main_min_delay_s - 1e-12):
+                self._deploy(MAIN_STAGE)
+                self.track = Phase.MAIN
+        if self.track in (Phase.DROGUE, Phase.MAIN):
+            g = self.params.estimator.gravity_m_s2
+            at_rest = self._landed_db.update(
+                abs(self._f_norm_m_s2 - g) < r.landed_accel_tolerance_m_s2, t)
+            slope = self._baro_slope.slope()
+            if at_rest and slope is not None and abs(slope) < r.landed_speed_m_s:
+                self.track = Phase.LANDED
+                self.armed = False
+                self._set_valve(0.0)
+                self.igniter_fire = False
+                self._emit(fp.LANDED, f"at estimated altitude {kf.altitude_m:.1f} m")
+
+    def _apogee(self, t: float) -> bool:
+        return self._apogee_db.update(self.kf.vertical_velocity_m_s <= 0.0, t)
+
+    def _enter_apogee(self, t: float) -> None:
+        self.track = Phase.APOGEE
+        self.t_apogee_s = t
+        self._emit(fp.APOGEE, f"estimated apogee {self.apogee_estimate_m:.1f} m above the pad")
+        if self.params.recovery.drogue_delay_s == 0.0:
+            self._deploy(DROGUE_STAGE)
+            self.track = Phase.DROGUE
+
+    def _deploy(self, stage: int) -> None:
+        self._recovery_out.append(stage)
+        if stage == DROGUE_STAGE:
+            self.drogue_deployed = True
+            self.t_drogue_s = self._t_now_s
+            self._emit(fp.DROGUE_DEPLOYED, f"at estimated altitude {self.kf.altitude_m:.1f} m")
+        else:
+            self.main_deployed = True
+            self._emit(fp.MAIN_DEPLOYED, f"at estimated altitude {self.kf.altitude_m:.1f} m")
+
+    # ---- outputs
+    def _outputs(self, t_ns: int, t: float) -> Outputs:
+        hdr = header(t_ns)
+        out: Outputs = {VALVE_CMD: [], IGNITER_CMD: [], RECOVERY_CMD: [], FC_EVENTS: [],
+                        FC_STATE: []}
+        if self._first_step or self._sent_valve != self.valve_position:
+            out[VALVE_CMD].append({"header": dict(hdr), "position": float(self.valve_position)})
+            self._sent_valve = self.valve_position
+        if self._first_step or self._sent_igniter != self.igniter_fire:
+            out[IGNITER_CMD].append({"header": dict(hdr), "fire": bool(self.igniter_fire)})
+            self._sent_igniter = self.igniter_fire
+        self._first_step = False
+        out[RECOVERY_CMD] = [{"header": dict(hdr), "stage": s} for s in self._recovery_out]
+        self._recovery_out = []
+        out[FC_EVENTS] = [{"header": dict(hdr), "name": n, "detail": d} for n, d in self._events]
+        self._events = []
+        out[FC_STATE] = [self._state_msg(hdr, t)]
+        return out
+
+    def _state_msg(self, hdr: dict[str, Any], t: float) -> dict[str, Any]:
+        kf, q = self.kf, self.q
+        return {
+            "header": dict(hdr),
+            "phase": int(self.phase),
+            "track_phase": int(self.track),
+            "armed": bool(self.armed),
+            "abort_reason": self.abort_reason,
+            "flight_time_s": 0.0 if self.t_liftoff_s is None else t - self.t_liftoff_s,
+            "altitude_m": kf.altitude_m,
+            "altitude_sigma_m": kf.altitude_sigma_m,
+            "vertical_velocity_m_s": kf.vertical_velocity_m_s,
+            "vertical_acceleration_m_s2": self._accel_up - kf.accel_bias_m_s2,
+            "accel_bias_m_s2": kf.accel_bias_m_s2,
+            "apogee_altitude_m": self.apogee_estimate_m,
+            "attitude_w": q.w, "attitude_x": q.x, "attitude_y": q.y, "attitude_z": q.z,
+            "tilt_rad": att.tilt_rad(q),
+            "chamber_pressure_pa": self.chamber_pa if math.isfinite(self.chamber_pa) else 0.0,
+            "tank_pressure_pa": self.tank_pa if math.isfinite(self.tank_pa) else 0.0,
+            "valve_position": float(self.valve_position),
+            "igniter_fire": bool(self.igniter_fire),
+            "drogue_deployed": self.drogue_deployed,
+            "main_deployed": self.main_deployed,
+        }

@@ -1,0 +1,413 @@
+"""Motor node: ignition, grain regression, 0-D chamber, nozzle, thrust; ACS thruster bank.
+
+Subscribes
+- ``/feed/state`` (hybrid_msgs/FeedState, per step): ``oxidiser_mass_flow_kg_s`` [kg/s]
+  into the chamber (held constant over the step; zero when absent).
+- ``/fc/igniter_cmd`` (hybrid_msgs/IgniterCommand, sporadic): ``fire`` [bool].
+- ``/vehicle/environment`` (hybrid_msgs/Environment, per step when a vehicle runs):
+  ``ambient_pressure_pa`` [Pa]; ``default_ambient_pressure_pa`` (101325) without it.
+- ``/acs/thruster_cmd`` (hybrid_msgs/ThrusterCommand, sporadic): ``on`` [bool[]].
+Publishes
+- ``/motor/state`` (hybrid_msgs/MotorState) every step.
+- ``/acs/thruster_state`` (hybrid_msgs/ThrusterState) every step (empty arrays with no
+  thrusters).
+- ``/sensors/chamber_pressure`` (sensor_msgs/FluidPressure, frame ``chamber``) at
+  ``chamber_pressure_sensor.rate_hz``: models/pressure_transducer.py (second-order lag,
+  bias, seeded Gaussian noise ``noise_std_pa``).
+Parameters (``Motor.Params``)
+- ``mode``: ``chamber`` (physics) or ``thrust_curve`` (``thrust_curve.file`` .eng/.csv).
+- ``grain`` (models/grain.py), ``nozzle`` (models/nozzle.py), ``chamber``
+  (models/chamber.py), ``ignition`` (models/ignition.py), ``thermo`` (source ``cea``
+  with ``propellant`` and ``nozzle_flow``, or ``table`` with c*/k over O/F).
+- ``acs``: ``count`` identical thrusters with the models/acs_thruster.py parameters.
+- ``max_substep_s``, ``min_substep_s`` [s], ``substep_tolerance`` [1]: the chamber is
+  integrated in substeps sized by a local error estimate (relative pressure change between
+  predictor and corrector <= tolerance); tolerance 0 gives fixed substeps of at most
+  ``max_substep_s``. ``step_s`` [s]: the bus period.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, fields
+from pathlib import Path
+from typing import Any, ClassVar, Literal
+
+from hybrid_sitl import topics
+from hybrid_sitl.components.base import Component, Inputs, Outputs, component_rng, header, latest
+from hybrid_sitl.models import acs_thruster as acs
+from hybrid_sitl.models import chamber as chamber_model
+from hybrid_sitl.models import grain as grain_model
+from hybrid_sitl.models import ignition as ign
+from hybrid_sitl.models import nozzle as nozzle_model
+from hybrid_sitl.models import pressure_transducer as pt
+from hybrid_sitl.models import propellants, thermochem
+from hybrid_sitl.models import thrust_curve as curve_model
+from hybrid_sitl.models.errors import ParameterError, require, require_positive
+from hybrid_sitl.timebase import ns_to_s
+
+SEA_LEVEL_PA = 101325.0
+
+
+@dataclass(frozen=True, slots=True)
+class ThermoParams:
+    """Where the gas properties come from."""
+
+    source: Literal["cea", "table"] = "cea"
+    propellant: str = "n2o_paraffin"
+    nozzle_flow: thermochem.NozzleFlow = "equilibrium"
+    of_min: float = 0.5
+    of_max: float = 15.0
+    of_points: int = 59
+    pc_min_pa: float = 0.05e5
+    pc_max_pa: float = 100.0e5
+    pc_points: int = 15
+    table_of_ratio: tuple[float, ...] = ()
+    table_c_star_m_s: tuple[float, ...] = ()
+    table_gamma: tuple[float, ...] = ()
+    table_molar_mass_kg_mol: float = 0.023
+
+    def __post_init__(self) -> None:
+        if self.source == "cea":
+            propellants.pair(self.propellant)
+        else:
+            require(len(self.table_of_ratio) >= 4, "table_of_ratio", self.table_of_ratio,
+                    "needs at least 4 points with source 'table'")
+
+    def grid(self) -> thermochem.GridSpec:
+        return thermochem.GridSpec(self.of_min, self.of_max, self.of_points, self.pc_min_pa,
+                                   self.pc_max_pa, self.pc_points)
+
+
+@dataclass(frozen=True, slots=True)
+class ThrustCurveParams:
+    """Thrust-curve mode: the curve file and (for CSV) its propellant mass."""
+
+    file: str = ""
+    propellant_mass_kg: float = 0.0
+
+
+@dataclass(frozen=True, slots=True)
+class AcsBankParams:
+    """``count`` identical ACS thrusters (0: none, an empty state is still published)."""
+
+    count: int = 0
+    thruster: acs.ThrusterParams = field(default_factory=acs.ThrusterParams)
+
+    def __post_init__(self) -> None:
+        require(0 <= self.count <= 32, "count", self.count, "must be in [0, 32]")
+
+
+@dataclass(frozen=True, slots=True)
+class MotorParams:
+    """All motor parameters (``ros__parameters`` of the motor node)."""
+
+    mode: Literal["chamber", "thrust_curve"] = "chamber"
+    grain: grain_model.GrainParams | None = None
+    nozzle: nozzle_model.NozzleParams | None = None
+    chamber: chamber_model.ChamberParams = field(default_factory=chamber_model.ChamberParams)
+    ignition: ign.IgnitionParams = field(default_factory=ign.IgnitionParams)
+    thermo: ThermoParams = field(default_factory=ThermoParams)
+    thrust_curve: ThrustCurveParams = field(default_factory=ThrustCurveParams)
+    acs: AcsBankParams = field(default_factory=AcsBankParams)
+    chamber_pressure_sensor: pt.TransducerParams = field(default_factory=pt.TransducerParams)
+    default_ambient_pressure_pa: float = SEA_LEVEL_PA
+    max_substep_s: float = 5.0e-3
+    min_substep_s: float = 1.0e-5
+    substep_tolerance: float = 2.0e-4
+    step_s: float = 0.005
+    seed: int = 0
+
+    def __post_init__(self) -> None:
+        require_positive("step_s", self.step_s)
+        require(1e-6 <= self.max_substep_s <= 0.1, "max_substep_s", self.max_substep_s,
+                "must be in [1e-6, 0.1]")
+        require(1e-7 <= self.min_substep_s <= self.max_substep_s, "min_substep_s",
+                self.min_substep_s, "must be in [1e-7, max_substep_s]")
+        require(0.0 <= self.substep_tolerance <= 0.1, "substep_tolerance",
+                self.substep_tolerance, "must be in [0, 0.1] (0: fixed substeps)")
+        require_positive("default_ambient_pressure_pa", self.default_ambient_pressure_pa)
+        if self.mode == "chamber":
+            require(self.grain is not None, "grain", None, "required in chamber mode")
+            require(self.nozzle is not None, "nozzle", None, "required in chamber mode")
+        else:
+            require(bool(self.thrust_curve.file), "thrust_curve.file", self.thrust_curve.file,
+                    "required in thrust_curve mode")
+
+
+def build_table(params: MotorParams) -> thermochem.ThermoTable:
+    """The thermochemistry table the motor uses (CEA, cached on disk, or the user table)."""
+    th = params.thermo
+    if th.source == "table":
+        return thermochem.CstarGammaTable(th.table_of_ratio, th.table_c_star_m_s,
+                                          th.table_gamma, th.table_molar_mass_kg_mol)
+    assert params.nozzle is not None
+    return thermochem.build_cea_table(propellants.pair(th.propellant),
+                                      params.nozzle.expansion_ratio, th.nozzle_flow, th.grid())
+
+
+class Motor(Component):
+    """The hybrid motor and the ACS thruster bank (see the module docstring)."""
+
+    name: ClassVar[str] = "motor"
+    subscribes: ClassVar[tuple[str, ...]] = (topics.FEED_STATE, topics.IGNITER_CMD,
+                                             topics.ENVIRONMENT, topics.THRUSTER_CMD)
+    publishes: ClassVar[tuple[str, ...]] = (topics.MOTOR_STATE, topics.THRUSTER_STATE,
+                                            topics.CHAMBER_PRESSURE)
+    Params: ClassVar[type] = MotorParams
+
+    def __init__(self, params: MotorParams, seed: int = 0,
+                 table: thermochem.ThermoTable | None = None) -> None:
+        self._table = table
+        self._curve: curve_model.ThrustCurve | None = None
+        if params.mode == "thrust_curve":
+            self._curve = curve_model.load(Path(params.thrust_curve.file),
+                                           params.thrust_curve.propellant_mass_kg or None)
+        elif self._table is None:
+            self._table = build_table(params)
+        super().__init__(params, seed)
+
+    # --- state -----------------------------------------------------------------------------
+    def reset(self) -> None:
+        p: MotorParams = self.params
+        self._t_s = 0.0
+        self._ignition = ign.IgnitionState()
+        self._ambient_pa = p.default_ambient_pressure_pa
+        self._ox_flow = 0.0
+        self._impulse = 0.0
+        self._fuel_burned = 0.0
+        self._ox_burned = 0.0
+        self._ignition_t_s: float | None = None
+        self._sensor_rng = component_rng(self.seed, "motor.chamber_pressure")
+        self._acs_rng = component_rng(self.seed, "motor.acs")
+        self._next_sample_s = 0.0
+        self._sensor = pt.initial_state(p.default_ambient_pressure_pa)
+        self._thrusters = [acs.ThrusterState() for _ in range(p.acs.count)]
+        self._burnt_through = False
+        self._was_lit = False
+        self._h = p.min_substep_s
+        if p.mode == "chamber":
+            assert p.grain is not None
+            r0 = 0.5 * p.grain.port_diameter_m
+            self._chamber = chamber_model.ChamberState(p.default_ambient_pressure_pa, r0)
+            self._props = None
+            self._last = None
+        self._thrust = 0.0
+
+    # --- step ------------------------------------------------------------------------------
+    def step(self, t_ns: int, inputs: Inputs) -> Outputs:
+        p: MotorParams = self.params
+        t_s = ns_to_s(t_ns)
+        dt = t_s - self._t_s
+        env = latest(inputs, topics.ENVIRONMENT)
+        if env is not None:
+            self._ambient_pa = float(env["ambient_pressure_pa"])
+        feed = latest(inputs, topics.FEED_STATE)
+        if feed is not None:
+            self._ox_flow = max(float(feed["oxidiser_mass_flow_kg_s"]), 0.0)
+        for cmd in inputs.get(topics.IGNITER_CMD, ()):
+            self._ignition = ign.command(self._ignition, bool(cmd["fire"]))
+        for cmd in inputs.get(topics.THRUSTER_CMD, ()):
+            self._command_thrusters(list(cmd["on"]), self._t_s)
+        if dt > 0.0:
+            if p.mode == "chamber":
+                self._advance_chamber(dt)
+            else:
+                self._advance_curve(dt)
+        self._t_s = t_s
+        out: Outputs = {topics.MOTOR_STATE: [self._motor_msg(t_ns)],
+                        topics.THRUSTER_STATE: [self._thruster_msg(t_ns)]}
+        samples = self._samples(t_ns, max(dt, 0.0))
+        if samples:
+            out[topics.CHAMBER_PRESSURE] = samples
+        return out
+
+    def _advance_chamber(self, dt: float) -> None:
+        p: MotorParams = self.params
+        assert p.grain is not None and p.nozzle is not None and self._table is not None
+        n_sub = max(1, math.ceil(dt / p.max_substep_s - 1e-9))
+        h_max = dt / n_sub
+        r_lim = grain_model.burnout_port_radius_m(p.grain)
+        flow, t_now, remaining = self._ox_flow, self._t_s, dt
+        while remaining > 1e-12 * dt:
+            can_burn = not self._burnt_through
+            # Instantaneous transitions first (flameout, ignition due now) ...
+            self._ignition = ign.advance(self._ignition, flow, can_burn, 0.0, p.ignition)
+            lit = self._ignition.lit
+            if lit and not self._was_lit:
+                if self._ignition_t_s is None:
+                    self._ignition_t_s = t_now
+                self._chamber = chamber_model.ignition_state(
+                    self._chamber.port_radius_m, self._ambient_pa, flow, p.grain, p.chamber,
+                    self._table)
+                self._h = p.min_substep_s
+            was_lit, self._was_lit = self._was_lit, lit
+            # ... and a substep cut exactly at the ignition instant.
+            active = lit or self._last is not None  # never lit: chamber at ambient, no flow
+            adaptive = active and p.substep_tolerance > 0.0
+            hh = min(self._h if adaptive else h_max, h_max, remaining)
+            tti = ign.time_to_ignition_s(self._ignition, flow, can_burn, p.ignition)
+            if 0.0 < tti < hh:
+                hh = tti
+            if active:
+                hh = self._chamber_piece(hh, lit, was_lit, flow)
+                if self._chamber.port_radius_m >= r_lim:
+                    self._burnt_through = True
+            self._ignition = ign.advance(self._ignition, flow, can_burn, hh, p.ignition)
+            remaining -= hh
+            t_now += hh
+
+    def _chamber_piece(self, h: float, lit: bool, was_lit: bool, flow: float) -> float:
+        """Advance the chamber by ``h`` or less (error control); return the time advanced."""
+        p: MotorParams = self.params
+        assert p.grain is not None and p.nozzle is not None and self._table is not None
+        frozen = self._props if self._props is not None else self._table.props(
+            self._chamber.oxidiser_gas_kg / max(self._chamber.fuel_gas_kg, 1e-30),
+            self._chamber.pressure_pa)
+        thrust_before = self._thrust
+        fuel_before = self._last.fuel_mass_flow_kg_s if (self._last is not None and was_lit) \
+            else 0.0
+        tol = p.substep_tolerance
+        while True:
+            state, last = chamber_model.substep(
+                self._chamber, flow, lit, self._ambient_pa, h, p.grain, p.chamber, p.nozzle,
+                self._table, frozen, self._last)
+            if tol <= 0.0 or last.error_estimate <= tol or h <= p.min_substep_s:
+                break
+            h = max(0.5 * h, p.min_substep_s)
+        if tol > 0.0:
+            grow = 2.0 if last.error_estimate < 0.25 * tol else 1.0
+            self._h = min(grow * h, p.max_substep_s)
+        self._chamber, self._last = state, last
+        self._props = self._last.props
+        self._thrust = self._last.nozzle.thrust_n
+        self._impulse += 0.5 * (thrust_before + self._thrust) * h
+        if lit:
+            self._ox_burned += flow * h
+            self._fuel_burned += 0.5 * (fuel_before + self._last.fuel_mass_flow_kg_s) * h
+        return h
+
+    def _advance_curve(self, dt: float) -> None:
+        assert self._curve is not None
+        p: MotorParams = self.params
+        if self._ignition_t_s is None:
+            ig = ign.advance(self._ignition, math.inf, True, dt, p.ignition)
+            self._ignition = ig
+            if ig.lit:
+                self._ignition_t_s = self._t_s + dt
+        if self._ignition_t_s is not None:
+            t_rel = self._t_s + dt - self._ignition_t_s
+            thrust = self._curve.thrust_at(t_rel)
+            self._impulse = self._curve.impulse_to(t_rel)
+            self._thrust = thrust
+            self._fuel_burned = self._curve.propellant_mass_kg - \
+                self._curve.propellant_left_kg(t_rel)
+
+    # --- thrusters -------------------------------------------------------------------------
+    def _command_thrusters(self, on: list[Any], t_s: float) -> None:
+        p: MotorParams = self.params
+        if len(on) != p.acs.count:
+            raise ParameterError("acs.count", p.acs.count,
+                                 f"thruster command has {len(on)} entries")
+        self._thrusters = [acs.command(s, bool(v), t_s, self._ambient_pa, p.acs.thruster,
+                                       self._acs_rng)
+                           for s, v in zip(self._thrusters, on, strict=True)]
+
+    def _thruster_msg(self, t_ns: int) -> dict[str, Any]:
+        p: MotorParams = self.params
+        outs = [acs.output(acs.chamber_pressure_pa(s, self._t_s, self._ambient_pa),
+                           self._ambient_pa, s.steady_pressure_pa, p.acs.thruster)
+                for s in self._thrusters]
+        return {"header": header(t_ns, "base_link"),
+                "on": [s.on for s in self._thrusters],
+                "thrust_n": [o.thrust_n for o in outs],
+                "chamber_pressure_pa": [o.chamber_pressure_pa for o in outs],
+                "mass_flow_kg_s": [o.mass_flow_kg_s for o in outs]}
+
+    # --- messages --------------------------------------------------------------------------
+    def chamber_pressure_pa(self) -> float:
+        """True chamber pressure [Pa] now."""
+        if self.params.mode == "chamber":
+            return self._chamber.pressure_pa
+        return self._ambient_pa
+
+    def _motor_msg(self, t_ns: int) -> dict[str, Any]:
+        p: MotorParams = self.params
+        msg = {f.name: 0.0 for f in fields(MotorStateFields)}
+        msg.update(header=header(t_ns), burning=self._ignition.lit,
+                   ignited=self._ignition_t_s is not None, burnt_through=self._burnt_through,
+                   thrust_curve_mode=p.mode == "thrust_curve",
+                   igniter_burning=self._ignition.igniter_burning(p.ignition),
+                   nozzle_regime=nozzle_model.REGIME_NO_FLOW,
+                   ambient_pressure_pa=self._ambient_pa, chamber_pressure_pa=self._ambient_pa,
+                   thrust_n=self._thrust, total_impulse_ns=self._impulse,
+                   fuel_burned_kg=self._fuel_burned, oxidiser_mass_flow_kg_s=self._ox_flow,
+                   oxidiser_burned_kg=self._ox_burned, exit_pressure_pa=self._ambient_pa)
+        if p.mode == "thrust_curve":
+            assert self._curve is not None
+            msg["propellant_mass_kg"] = self._curve.propellant_mass_kg - self._fuel_burned
+            return msg
+        assert p.grain is not None
+        st = self._chamber
+        msg.update(chamber_pressure_pa=st.pressure_pa, port_diameter_m=2.0 * st.port_radius_m,
+                   grain_mass_kg=grain_model.fuel_mass_kg(p.grain, st.port_radius_m))
+        msg["propellant_mass_kg"] = msg["grain_mass_kg"]
+        if self._last is not None:
+            last, props = self._last, self._last.props
+            eta = p.chamber.combustion_efficiency
+            msg.update(fuel_mass_flow_kg_s=last.fuel_mass_flow_kg_s,
+                       nozzle_mass_flow_kg_s=last.nozzle.mass_flow_kg_s,
+                       regression_rate_m_s=last.regression_rate_m_s,
+                       of_ratio=last.of_ratio if math.isfinite(last.of_ratio) else 0.0,
+                       chamber_temperature_k=props.temperature_k, gamma=props.gamma,
+                       molar_mass_kg_mol=props.molar_mass_kg_mol,
+                       c_star_m_s=eta * props.c_star_m_s,
+                       thrust_coefficient=last.nozzle.thrust_coefficient,
+                       exit_pressure_pa=last.nozzle.exit_pressure_pa,
+                       exit_mach=last.nozzle.exit_mach, nozzle_regime=last.nozzle.regime)
+            if not self._ignition.lit:
+                msg["fuel_mass_flow_kg_s"] = 0.0
+                msg["regression_rate_m_s"] = 0.0
+        return msg
+
+    def _samples(self, t_ns: int, dt_s: float) -> list[dict[str, Any]]:
+        """Chamber pressure transducer (models/pressure_transducer.py: second-order tube lag,
+        bias, seeded noise) advanced over the step, sampled at its own rate."""
+        sp: pt.TransducerParams = self.params.chamber_pressure_sensor
+        self._sensor = pt.advance(self._sensor, self.chamber_pressure_pa(), dt_s, sp)
+        t_s = ns_to_s(t_ns)
+        out = []
+        if t_s + 1e-12 >= self._next_sample_s:
+            value = pt.reading(self._sensor, sp, self._sensor_rng)
+            out.append({"header": header(t_ns, "chamber"), "fluid_pressure": value,
+                        "variance": sp.noise_std_pa ** 2})
+            while self._next_sample_s <= t_s + 1e-12:
+                self._next_sample_s += 1.0 / sp.rate_hz
+        return out
+
+
+@dataclass(frozen=True, slots=True)
+class MotorStateFields:
+    """The numeric fields of hybrid_msgs/MotorState (defaults of an idle motor)."""
+
+    chamber_pressure_pa: float = 0.0
+    chamber_temperature_k: float = 0.0
+    ambient_pressure_pa: float = 0.0
+    exit_pressure_pa: float = 0.0
+    exit_mach: float = 0.0
+    thrust_n: float = 0.0
+    thrust_coefficient: float = 0.0
+    total_impulse_ns: float = 0.0
+    oxidiser_mass_flow_kg_s: float = 0.0
+    fuel_mass_flow_kg_s: float = 0.0
+    nozzle_mass_flow_kg_s: float = 0.0
+    of_ratio: float = 0.0
+    regression_rate_m_s: float = 0.0
+    port_diameter_m: float = 0.0
+    grain_mass_kg: float = 0.0
+    propellant_mass_kg: float = 0.0
+    fuel_burned_kg: float = 0.0
+    oxidiser_burned_kg: float = 0.0
+    c_star_m_s: float = 0.0
+    gamma: float = 0.0
+    molar_mass_kg_mol: float = 0.0

@@ -1,0 +1,244 @@
+"""The graph launcher: every node in its own OS process, logs prefixed, clean teardown.
+
+``launch(options)`` validates the scenario first (nothing starts on bad input), writes the
+graph file (``graph_plan.plan``), starts ``sim_clock``, the recorder and the scenario's
+nodes with ``--ros-args --params-file SCENARIO``, prefixes each line they print with the
+node name, shows progress on a terminal and, on the end of the run, Ctrl-C, SIGTERM or the
+death of any node, stops every process it started (SIGINT, then SIGKILL after a grace
+period), recorder first so the bag is finalised.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from hybrid_sitl.engine.graph_plan import CLOCK_NODE, RECORDER, plan
+
+PROFILE = Path(__file__).resolve().parents[1] / "data" / "fastdds_loopback.xml"
+GRACE_S = 5.0
+EXIT_STALL = 3
+EXIT_NODE_DIED = 1
+
+
+@dataclass
+class GraphRun:
+    """What the launcher needs to start a run."""
+
+    scenario_path: Path
+    scenario: dict
+    nodes: tuple[str, ...]
+    bag_path: Path
+    storage: str = "mcap"
+    seed: int | None = None
+    t_end_s: float | None = None
+    rtf: float | None = None
+    participants: tuple[str, ...] = ()
+    extra_args: dict[str, list[str]] = field(default_factory=dict)
+
+
+@dataclass
+class GraphOutcome:
+    """How a graph run ended."""
+
+    exit_code: int
+    reason: str
+    steps: int = 0
+    sim_time_s: float = 0.0
+    wall_time_s: float = 0.0
+
+
+def ros_environment() -> dict[str, str]:
+    """The environment every node gets: loopback DDS profile, Fast DDS, unbuffered output."""
+    env = dict(os.environ)
+    env.setdefault("FASTRTPS_DEFAULT_PROFILES_FILE", str(PROFILE))
+    env.setdefault("RMW_IMPLEMENTATION", "rmw_fastrtps_cpp")
+    env["PYTHONUNBUFFERED"] = "1"
+    # Children import the very hybrid_sitl the launcher runs (not an older installed copy).
+    here = str(Path(__file__).resolve().parents[2])
+    env["PYTHONPATH"] = os.pathsep.join([here, *[p for p in env.get("PYTHONPATH", "").split(
+        os.pathsep) if p and p != here]])
+    env.setdefault("RCUTILS_CONSOLE_OUTPUT_FORMAT", "[{severity}] {message}")
+    env.setdefault("RCUTILS_COLORIZED_OUTPUT", "0")
+    return env
+
+
+class Launcher:
+    """Owns the child processes of one run."""
+
+    def __init__(self, run: GraphRun, log: Callable[[str], None] | None = None) -> None:
+        self.run = run
+        self.log = log if log is not None else (lambda text: print(text, flush=True))
+        self.procs: dict[str, subprocess.Popen] = {}
+        self.threads: dict[str, threading.Thread] = {}
+        self.interrupted: int | None = None
+        self.end_line = ""
+        self.tty = sys.stdout.isatty()
+        self._lock = threading.Lock()
+        self._status = ""
+
+    # -- processes ----------------------------------------------------------------------------
+    def command(self, name: str, module: str, params: dict[str, str], graph_file: Path
+                ) -> list[str]:
+        """The command line of one node."""
+        cmd = [sys.executable, "-m", f"hybrid_sitl.nodes.{module}", "--ros-args",
+               "-r", f"__node:={name}", "--params-file", str(self.run.scenario_path),
+               "-p", f"lockstep_graph:={graph_file}", "-p", "use_sim_time:=true"]
+        if self.run.seed is not None:
+            cmd += ["-p", f"seed:={self.run.seed}"]
+        for key, value in params.items():
+            cmd += ["-p", f"{key}:={value}"]
+        return cmd + self.run.extra_args.get(name, [])
+
+    def start(self, name: str, cmd: list[str]) -> None:
+        """Start one node in its own session (our signals reach it only through us)."""
+        proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                                stdin=subprocess.DEVNULL, env=ros_environment(),
+                                start_new_session=True, text=True, bufsize=1)
+        self.procs[name] = proc
+        thread = threading.Thread(target=self._pump, args=(name, proc), daemon=True)
+        thread.start()
+        self.threads[name] = thread
+
+    def _pump(self, name: str, proc: subprocess.Popen) -> None:
+        assert proc.stdout is not None
+        for line in proc.stdout:
+            line = line.rstrip("\n")
+            if name == CLOCK_NODE and line.startswith("PROGRESS "):
+                self._progress(line)
+                continue
+            if name == CLOCK_NODE and line.startswith("END "):
+                self.end_line = line
+                continue
+            self._print(f"[{name}] {line}")
+
+    def _progress(self, line: str) -> None:
+        fields = dict(kv.split("=", 1) for kv in line.split()[1:])
+        status = f"  sim t = {float(fields['sim_time_s']):8.2f} s   real-time factor {fields['rtf']}x"
+        with self._lock:
+            self._status = status
+            if self.tty:
+                sys.stdout.write("\r" + status + "\033[K")
+                sys.stdout.flush()
+
+    def _print(self, text: str) -> None:
+        with self._lock:
+            if self.tty and self._status:
+                sys.stdout.write("\r\033[K")
+            self.log(text)
+            if self.tty and self._status:
+                sys.stdout.write(self._status)
+                sys.stdout.flush()
+
+    def stop(self, names: list[str]) -> None:
+        """SIGINT the named processes, SIGKILL whatever is left after the grace period."""
+        alive = [n for n in names if n in self.procs and self.procs[n].poll() is None]
+        for n in alive:
+            try:
+                os.killpg(self.procs[n].pid, signal.SIGINT)
+            except ProcessLookupError:
+                pass
+        deadline = time.monotonic() + GRACE_S
+        for n in alive:
+            try:
+                self.procs[n].wait(timeout=max(0.0, deadline - time.monotonic()))
+            except subprocess.TimeoutExpired:
+                self._print(f"[launcher] {n} did not stop within {GRACE_S:g} s: killing it")
+                try:
+                    os.killpg(self.procs[n].pid, signal.SIGKILL)
+                except ProcessLookupError:
+                    pass
+                self.procs[n].wait()
+
+    def stop_all(self) -> None:
+        """Recorder first (it finalises the bag), then everything else."""
+        others = [n for n in self.procs if n != RECORDER]
+        self.stop([n for n in others if n != CLOCK_NODE] + [CLOCK_NODE])
+        self.stop([RECORDER])
+        for thread in self.threads.values():
+            thread.join(timeout=1.0)
+        if self.tty and self._status:
+            sys.stdout.write("\r\033[K")
+            sys.stdout.flush()
+
+    # -- the run ------------------------------------------------------------------------------
+    def execute(self) -> GraphOutcome:
+        """Start everything, wait for the end, tear down. Never leaves a process behind."""
+        old = {s: signal.getsignal(s) for s in (signal.SIGINT, signal.SIGTERM)}
+
+        def on_signal(signum: int, frame: object) -> None:
+            self.interrupted = signum
+
+        for s in old:
+            signal.signal(s, on_signal)
+        wall0 = time.monotonic()
+        try:
+            return self._execute(wall0)
+        finally:
+            self.stop_all()
+            for s, handler in old.items():
+                signal.signal(s, handler)
+
+    def _execute(self, wall0: float) -> GraphOutcome:
+        run = self.run
+        graph = plan(run.scenario, run.nodes)
+        tmp = Path(tempfile.mkdtemp(prefix="hybrid_sitl_run_"))
+        graph_file = tmp / "graph.json"
+        graph_file.write_text(json.dumps(graph, indent=1))
+        clock_params = {}
+        if run.t_end_s is not None:
+            clock_params["t_end_s"] = repr(float(run.t_end_s))
+        if run.rtf is not None:
+            clock_params["real_time_factor"] = repr(float(run.rtf))
+        if run.participants:
+            clock_params["participants"] = "[" + ",".join(f"'{p}'" for p in run.participants) + "]"
+        self.start(RECORDER, self.command(RECORDER, "bag_recorder", {
+            "bag_path": str(run.bag_path), "storage": run.storage}, graph_file))
+        for name in run.nodes:
+            module = name if name in _NODE_MODULES else "component_node"
+            self.start(name, self.command(name, module, {}, graph_file))
+        self.start(CLOCK_NODE, self.command(CLOCK_NODE, "sim_clock", clock_params, graph_file))
+        while True:
+            time.sleep(0.05)
+            if self.interrupted is not None:
+                name = signal.Signals(self.interrupted).name
+                self._print(f"[launcher] {name}: stopping every node")
+                return GraphOutcome(128 + self.interrupted, f"interrupted by {name}",
+                                    wall_time_s=time.monotonic() - wall0)
+            clock = self.procs[CLOCK_NODE].poll()
+            if clock is not None:
+                self.threads[CLOCK_NODE].join(timeout=2.0)   # its END line
+                return self._outcome(clock, wall0)
+            for name, proc in self.procs.items():
+                code = proc.poll()
+                if code is not None and name != CLOCK_NODE:
+                    self._print(f"[launcher] node {name} exited with code {code}: "
+                                "stopping the run")
+                    return GraphOutcome(EXIT_NODE_DIED if code != 2 else 2,
+                                        f"node {name} exited with code {code}",
+                                        wall_time_s=time.monotonic() - wall0)
+
+    def _outcome(self, code: int, wall0: float) -> GraphOutcome:
+        end = dict(kv.split("=", 1) for kv in self.end_line.split()[1:]) if self.end_line else {}
+        if code == 0 and end:
+            return GraphOutcome(0, end.get("reason", "end").replace("_", " "),
+                                steps=int(end["step"]) + 1,
+                                sim_time_s=float(end["sim_time_s"]),
+                                wall_time_s=float(end["wall_time_s"]))
+        reason = {EXIT_STALL: "stall", 4: "participants never came up", 2: "bad parameter"}
+        return GraphOutcome(code if code else 1, reason.get(code, f"sim_clock exit {code}"),
+                            wall_time_s=time.monotonic() - wall0)
+
+
+# Node names that have a node module of their own; any other runs through component_node.
+_NODE_MODULES = frozenset({"oxidiser_feed", "motor", "vehicle", "flight_computer",
+                           "acs_controller"})

@@ -1,0 +1,226 @@
+"""Vertical-channel estimator of the flight computer: barometric altitude + accelerometer Kalman.
+
+What real avionics have, and nothing else: a static-pressure sensor and an IMU. The filter
+is a linear Kalman filter with three states
+
+    x = [altitude_m, vertical_velocity_m_s, accel_bias_m_s2]
+
+- ``altitude_m``: height above the pad (ENU z), the quantity recovery needs;
+- ``vertical_velocity_m_s``: up positive; its zero crossing is apogee;
+- ``accel_bias_m_s2``: a slowly varying offset of the measured vertical acceleration. It
+  collects the accelerometer bias, the projection error of a slightly wrong attitude and the
+  gravity-model error (the filter uses g0; true gravity falls 0.1 % per 3 km). Integrated
+  twice these would make the altitude drift quadratically; the barometer makes the offset
+  observable, so it is estimated instead of tuned away.
+
+The measured vertical acceleration (IMU specific force rotated to ENU, minus g0) is the
+*input* of the process model rather than a measurement: it arrives at the IMU rate, is far
+less noisy than differentiated baro, and so carries the velocity through the fast phases
+(boost, chute opening), while the baro corrects the slow drift:
+
+    h' = v,   v' = u - b,   b' = w_b,     u = (R f)_z - g0
+
+Discretised exactly for an input held constant over dt (zero-order hold):
+``F = [[1, dt, -dt^2/2], [0, 1, -dt], [0, 0, 1]]``, ``B = [dt^2/2, dt, 0]``. The process noise
+is the exact (Van Loan) integral of white input noise of density ``q_a`` on v' and white
+bias drift of density ``q_b`` on b', so the filter behaves the same whatever the IMU rate.
+Measurement: ``z = h + n`` with n ~ N(0, sigma_baro^2), ``z`` the pressure altitude above the
+pad (:func:`pressure_altitude_m` minus the pad reading).
+
+The pressure-to-altitude relation is the US Standard Atmosphere 1976 inverted layer by layer
+(the relation a barometric altimeter uses); see :func:`pressure_altitude_m`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from hybrid_sitl.models.errors import require, require_positive
+
+__all__ = [
+    "G0_M_S2",
+    "KalmanParams",
+    "KalmanState",
+    "initial_state",
+    "predict",
+    "pressure_altitude_m",
+    "process_noise",
+    "update_altitude",
+]
+
+G0_M_S2 = 9.80665
+# US Standard Atmosphere 1976 (NOAA-S/T 76-1562): layer bases in geopotential metres, lapse
+# rates, R* / M0, r0. Tables 4 and 5; eqs 18 (geopotential), 33a/33b (pressure in a layer).
+_H_BASE_M = (0.0, 11_000.0, 20_000.0, 32_000.0, 47_000.0, 51_000.0, 71_000.0, 84_852.0)
+_LAPSE_K_M = (-6.5e-3, 0.0, 1.0e-3, 2.8e-3, 0.0, -2.8e-3, -2.0e-3, 0.0)
+_T0_K = 288.15
+_P0_PA = 101_325.0
+_R_J_KG_K = 8.31432 / 28.9644e-3
+_R0_M = 6_356_766.0
+
+
+def _layer_bases() -> tuple[tuple[float, ...], tuple[float, ...]]:
+    temps, press = [_T0_K], [_P0_PA]
+    for i in range(len(_H_BASE_M) - 1):
+        dh = _H_BASE_M[i + 1] - _H_BASE_M[i]
+        a, t_b, p_b = _LAPSE_K_M[i], temps[i], press[i]
+        if a == 0.0:
+            temps.append(t_b)
+            press.append(p_b * math.exp(-G0_M_S2 * dh / (_R_J_KG_K * t_b)))
+        else:
+            t = t_b + a * dh
+            temps.append(t)
+            press.append(p_b * (t / t_b) ** (-G0_M_S2 / (a * _R_J_KG_K)))
+    return tuple(temps), tuple(press)
+
+
+_T_BASE_K, _P_BASE_PA = _layer_bases()
+
+
+def pressure_altitude_m(pressure_pa: float) -> float:
+    """Geometric altitude above mean sea level at which US76 has ``pressure_pa``.
+
+    In the layer whose base pressure ``p_b`` is the first not below ``pressure_pa`` (US76
+    eq. 33a/33b solved for h):  gradient layer ``T = T_b (p / p_b)^(-a R / g0)``,
+    ``h = h_b + (T - T_b) / a``; isothermal layer ``h = h_b - (R T_b / g0) ln(p / p_b)``.
+    The geopotential h becomes geometric ``z = r0 h / (r0 - h)`` (US76 eq. 18 inverted).
+    Above 1013.25 hPa the first layer is continued downwards; below the top layer's base
+    pressure the top layer (isothermal) is continued upwards.
+    """
+    p = float(pressure_pa)
+    require(p > 0.0, "pressure_pa", p, "must be > 0")
+    i = 0
+    while i + 1 < len(_P_BASE_PA) and p < _P_BASE_PA[i + 1]:
+        i += 1
+    a, t_b, p_b = _LAPSE_K_M[i], _T_BASE_K[i], _P_BASE_PA[i]
+    if a == 0.0:
+        h = _H_BASE_M[i] - _R_J_KG_K * t_b / G0_M_S2 * math.log(p / p_b)
+    else:
+        t = t_b * (p / p_b) ** (-a * _R_J_KG_K / G0_M_S2)
+        h = _H_BASE_M[i] + (t - t_b) / a
+    return _R0_M * h / (_R0_M - h)
+
+
+@dataclass(frozen=True, slots=True)
+class KalmanParams:
+    """Noise model of the vertical filter.
+
+    ``accel_noise_density_m_s2_rthz``: white noise density of the vertical-acceleration input
+    [m/s^2/sqrt(Hz)]; covers sensor noise plus unmodelled vibration and attitude error.
+    ``bias_drift_density_m_s3_rthz``: random-walk density of the acceleration offset.
+    ``baro_noise_m``: standard deviation of one barometric altitude sample [m].
+    ``initial_*_sigma``: 1-sigma of the state at :func:`initial_state`.
+    """
+
+    accel_noise_density_m_s2_rthz: float = 0.3
+    bias_drift_density_m_s3_rthz: float = 0.02
+    baro_noise_m: float = 1.5
+    initial_altitude_sigma_m: float = 2.0
+    initial_velocity_sigma_m_s: float = 0.1
+    initial_bias_sigma_m_s2: float = 0.2
+
+    def __post_init__(self) -> None:
+        for name in ("accel_noise_density_m_s2_rthz", "bias_drift_density_m_s3_rthz",
+                     "baro_noise_m", "initial_altitude_sigma_m", "initial_velocity_sigma_m_s",
+                     "initial_bias_sigma_m_s2"):
+            require_positive(name, getattr(self, name))
+
+
+Cov = tuple[float, float, float, float, float, float]
+
+
+@dataclass(frozen=True, slots=True)
+class KalmanState:
+    """Estimate and its covariance (order: altitude, velocity, bias). Never mutated.
+
+    ``cov`` holds the six distinct entries of the symmetric 3x3 covariance,
+    ``(P00, P01, P02, P11, P12, P22)``; :attr:`covariance` gives the full matrix.
+    """
+
+    altitude_m: float
+    vertical_velocity_m_s: float
+    accel_bias_m_s2: float
+    cov: Cov
+
+    @property
+    def covariance(self) -> np.ndarray:
+        """The 3x3 covariance matrix."""
+        p00, p01, p02, p11, p12, p22 = self.cov
+        return np.array([[p00, p01, p02], [p01, p11, p12], [p02, p12, p22]])
+
+    @property
+    def altitude_sigma_m(self) -> float:
+        """1-sigma of the altitude estimate."""
+        return math.sqrt(max(self.cov[0], 0.0))
+
+
+def initial_state(params: KalmanParams, altitude_m: float = 0.0,
+                  vertical_velocity_m_s: float = 0.0, accel_bias_m_s2: float = 0.0,
+                  altitude_sigma_m: float | None = None,
+                  bias_sigma_m_s2: float | None = None) -> KalmanState:
+    """A state with the diagonal covariance of ``params`` (sigmas overridable)."""
+    s_h = params.initial_altitude_sigma_m if altitude_sigma_m is None else altitude_sigma_m
+    s_b = params.initial_bias_sigma_m_s2 if bias_sigma_m_s2 is None else bias_sigma_m_s2
+    cov = (s_h ** 2, 0.0, 0.0, params.initial_velocity_sigma_m_s ** 2, 0.0, s_b ** 2)
+    return KalmanState(float(altitude_m), float(vertical_velocity_m_s), float(accel_bias_m_s2),
+                       cov)
+
+
+def process_noise(dt_s: float, params: KalmanParams) -> Cov:
+    """Exact discrete process noise (Van Loan) over ``dt_s``, as the six distinct entries."""
+    qa = params.accel_noise_density_m_s2_rthz ** 2
+    qb = params.bias_drift_density_m_s3_rthz ** 2
+    dt = dt_s
+    d2, d3 = dt * dt, dt * dt * dt
+    d4, d5 = d3 * dt, d3 * d2
+    return (qa * d3 / 3.0 + qb * d5 / 20.0, qa * d2 / 2.0 + qb * d4 / 8.0, -qb * d3 / 6.0,
+            qa * dt + qb * d3 / 3.0, -qb * d2 / 2.0, qb * dt)
+
+
+def predict(state: KalmanState, accel_up_m_s2: float, dt_s: float,
+            params: KalmanParams) -> KalmanState:
+    """Propagate over ``dt_s`` with the measured vertical acceleration held constant.
+
+    ``P <- F P F^T + Q`` written out for ``F = [[1, dt, c], [0, 1, e], [0, 0, 1]]``,
+    ``c = -dt^2/2``, ``e = -dt`` (scalar arithmetic: this runs at the IMU rate).
+    """
+    require(dt_s >= 0.0, "dt_s", dt_s, "must be >= 0")
+    if dt_s == 0.0:
+        return state
+    dt = float(dt_s)
+    c, e = -0.5 * dt * dt, -dt
+    a = float(accel_up_m_s2) - state.accel_bias_m_s2
+    h = state.altitude_m + state.vertical_velocity_m_s * dt + 0.5 * a * dt * dt
+    v = state.vertical_velocity_m_s + a * dt
+    p00, p01, p02, p11, p12, p22 = state.cov
+    r00 = p00 + dt * p01 + c * p02
+    r01 = p01 + dt * p11 + c * p12
+    r02 = p02 + dt * p12 + c * p22
+    r11 = p11 + e * p12
+    r12 = p12 + e * p22
+    q = process_noise(dt, params)
+    cov = (r00 + dt * r01 + c * r02 + q[0], r01 + e * r02 + q[1], r02 + q[2],
+           r11 + e * r12 + q[3], r12 + q[4], p22 + q[5])
+    return KalmanState(h, v, state.accel_bias_m_s2, cov)
+
+
+def update_altitude(state: KalmanState, altitude_m: float, params: KalmanParams,
+                    noise_m: float | None = None) -> KalmanState:
+    """Kalman update with one barometric altitude sample (H = [1, 0, 0]).
+
+    ``K = P H^T / (P00 + r)``, ``x <- x + K (z - h)``, ``P_ij <- P_ij - P_0i P_0j / S``
+    (the symmetric form of ``(I - K H) P``).
+    """
+    r = (params.baro_noise_m if noise_m is None else noise_m) ** 2
+    p00, p01, p02, p11, p12, p22 = state.cov
+    s = p00 + r
+    innovation = float(altitude_m) - state.altitude_m
+    k0, k1, k2 = p00 / s, p01 / s, p02 / s
+    cov = (p00 - p00 * k0, p01 - p00 * k1, p02 - p00 * k2,
+           p11 - p01 * k1, p12 - p01 * k2, p22 - p02 * k2)
+    return KalmanState(state.altitude_m + k0 * innovation,
+                       state.vertical_velocity_m_s + k1 * innovation,
+                       state.accel_bias_m_s2 + k2 * innovation, cov)

@@ -1,0 +1,254 @@
+"""The oxidiser feed: tank (or a prescribed flow method) + main valve + injector.
+
+:func:`step` advances the feed over one bus period with the chamber pressure and the valve
+command held constant, in RK4 substeps no longer than ``max_substep_s``. Per substep the
+valve position is its exact time average over the substep (constant slew rate). For the
+ideal-gas tank the liquid-depletion instant is located inside the substep (linear in the
+liquid moles) and the rest of the substep runs in the vapour phase; the real-fluid tank
+changes phase by itself (``tank_real``).
+
+Methods (``flow_methods``): ``tank`` (mdot from the injector and the tank pressure),
+``constant_mass_flow`` / ``throttled_mass_flow`` (mdot prescribed while liquid remains, the
+tank model then gives pressure and temperature; the vapour tail follows the injector), and
+``constant_tank_pressure`` / ``polynomial_tank_pressure`` (a regulated tank: P_T prescribed,
+the liquid at the fill temperature, mdot from the injector; EMPTY once the liquid is gone).
+
+The reported N2O and helium flows are step averages (expelled mass over the step), so the
+consumer integrates exactly the mass that left the tank.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+from typing import Literal
+
+from hybrid_sitl.models import tank_ideal, tank_real
+from hybrid_sitl.models.errors import ParameterError, require_positive
+from hybrid_sitl.models.flow_methods import (
+    FlowMethodParams,
+    Method,
+    prescribed_mass_flow,
+    prescribed_pressure,
+)
+from hybrid_sitl.models.injector import InjectorParams, gas_mass_flow, liquid_mass_flow
+from hybrid_sitl.models.integrator import rk4_step
+from hybrid_sitl.models.n2o_properties import (
+    N2O_MOLAR_MASS_KG_MOL,
+    perry_liquid_molar_volume_m3_mol,
+    perry_vapour_pressure_pa,
+    saturation_table,
+)
+from hybrid_sitl.models.tank_common import Phase, TankOutflow, TankParams, TankProperties
+from hybrid_sitl.models.valve import ValveParams, mean_position, slew
+
+__all__ = ["FeedParams", "FeedReport", "FeedState", "RegulatedTankState", "initial_state",
+           "report", "step"]
+
+Mode = Literal["ideal", "real"]
+REGULATED = ("constant_tank_pressure", "polynomial_tank_pressure")
+
+
+@dataclass(frozen=True, slots=True)
+class FeedParams:
+    """Everything physical about the feed."""
+
+    mode: Mode = "real"
+    method: Method = "tank"
+    tank: TankParams = field(default_factory=TankParams)
+    injector: InjectorParams = field(default_factory=InjectorParams)
+    valve: ValveParams = field(default_factory=ValveParams)
+    flow: FlowMethodParams = field(default_factory=FlowMethodParams)
+    max_substep_s: float = 0.005
+
+    def __post_init__(self) -> None:
+        require_positive("max_substep_s", self.max_substep_s)
+
+
+@dataclass(frozen=True, slots=True)
+class RegulatedTankState:
+    """Liquid N2O under a regulated (prescribed) pressure: mass bookkeeping only."""
+
+    liquid_kg: float
+    n2o_out_kg: float = 0.0
+
+    def advanced(self, rate: RegulatedTankState, dt_s: float) -> RegulatedTankState:
+        """``self + dt_s * rate`` (a rate is a RegulatedTankState of kg/s)."""
+        return RegulatedTankState(self.liquid_kg + dt_s * rate.liquid_kg,
+                                  self.n2o_out_kg + dt_s * rate.n2o_out_kg)
+
+    def projected(self) -> RegulatedTankState:
+        """Identity."""
+        return self
+
+
+TankState = tank_ideal.IdealTankState | tank_real.RealTankState | RegulatedTankState
+
+
+@dataclass(frozen=True, slots=True)
+class FeedState:
+    """Tank contents, valve position and burn clock (seconds since the valve first moved)."""
+
+    tank: TankState
+    valve_position: float
+    burn_time_s: float = 0.0
+    valve_started: bool = False
+
+
+@dataclass(frozen=True, slots=True)
+class FeedReport:
+    """The feed after a step: tank properties plus flows and valve."""
+
+    tank: TankProperties
+    phase: Phase
+    n2o_mass_flow_kg_s: float          # step average
+    helium_mass_flow_kg_s: float       # step average
+    valve_position: float
+    injector_upstream_pressure_pa: float
+    chamber_pressure_pa: float
+
+
+def initial_state(p: FeedParams) -> FeedState:
+    """The loaded feed at t = 0 (ParameterError for an impossible load)."""
+    try:
+        if p.method in REGULATED:
+            tank: TankState = RegulatedTankState(p.tank.n2o_mass_kg)
+        elif p.mode == "ideal":
+            tank = tank_ideal.initial_state(p.tank)
+        else:
+            tank = tank_real.initial_state(p.tank)
+    except ParameterError as exc:
+        raise exc.prefixed("tank") from None
+    return FeedState(tank, p.valve.initial_position)
+
+
+def _regulated_props(s: RegulatedTankState, p: FeedParams, burn_time_s: float) -> TankProperties:
+    t = p.tank.temperature_k
+    if p.mode == "ideal":
+        rho_l = N2O_MOLAR_MASS_KG_MOL / perry_liquid_molar_volume_m3_mol(t)
+        p_v = perry_vapour_pressure_pa(t)
+    else:
+        sat = saturation_table().at(t)
+        rho_l, p_v = sat.liquid_density_kg_m3, sat.pressure_pa
+    m_l = max(s.liquid_kg, 0.0)
+    return TankProperties(
+        pressure_pa=prescribed_pressure(p.method, p.flow, burn_time_s), temperature_k=t,
+        phase=Phase.LIQUID if m_l > 0.0 else Phase.EMPTY, liquid_mass_kg=m_l,
+        vapour_mass_kg=0.0, helium_mass_kg=p.tank.helium_mass_kg, liquid_density_kg_m3=rho_l,
+        gas_density_kg_m3=0.0, gas_gamma=1.4, vapour_pressure_pa=p_v,
+        helium_partial_pressure_pa=0.0,
+        liquid_volume_m3=m_l / rho_l, n2o_expelled_kg=s.n2o_out_kg, helium_expelled_kg=0.0)
+
+
+class _Props:
+    """Tank properties with a one-entry memo (RK4's k1 re-uses the last stage's state)."""
+
+    def __init__(self, p: FeedParams) -> None:
+        self.p = p
+        self.last: tuple[object, float, TankProperties] | None = None
+
+    def __call__(self, s: TankState, burn_time_s: float) -> TankProperties:
+        if self.last is not None and self.last[0] is s and self.last[1] == burn_time_s:
+            return self.last[2]
+        if isinstance(s, RegulatedTankState):
+            pr = _regulated_props(s, self.p, burn_time_s)
+        elif isinstance(s, tank_ideal.IdealTankState):
+            pr = tank_ideal.properties(s, self.p.tank)
+        else:
+            pr = tank_real.properties(s, self.p.tank)
+        self.last = (s, burn_time_s, pr)
+        return pr
+
+
+def _mass_flow(p: FeedParams, pr: TankProperties, pc_pa: float, valve: float,
+               burn_time_s: float) -> float:
+    if valve <= 0.0:
+        return 0.0
+    if pr.phase is Phase.LIQUID:
+        if p.method in ("constant_mass_flow", "throttled_mass_flow"):
+            return valve * prescribed_mass_flow(p.method, p.flow, burn_time_s)
+        return liquid_mass_flow(p.injector, pr.pressure_pa, pr.temperature_k,
+                                pr.liquid_density_kg_m3, pr.vapour_pressure_pa, pc_pa, valve)
+    if pr.phase is Phase.EMPTY:
+        return 0.0
+    return gas_mass_flow(p.injector, pr.pressure_pa, pr.gas_density_kg_m3, pr.gas_gamma,
+                         pc_pa, valve)
+
+
+def _substep(p: FeedParams, props: _Props, s: TankState, t_burn: float, h: float,
+             pc_pa: float, valve: float) -> TankState:
+    t_mid = t_burn + 0.5 * h   # schedules are held over a substep (steps at boundaries)
+
+    def rate(t: float, x: TankState) -> object:
+        pr = props(x, t)
+        mdot = _mass_flow(p, pr, pc_pa, valve, t_mid)
+        if isinstance(x, RegulatedTankState):
+            mdot = mdot if x.liquid_kg > 0.0 else 0.0
+            return RegulatedTankState(-mdot, mdot)
+        if isinstance(x, tank_ideal.IdealTankState):
+            return tank_ideal.derivative(t, x, TankOutflow(mdot), p.tank)
+        return tank_real.derivative(t, x, TankOutflow(mdot), p.tank, pr)
+
+    new = rk4_step(rate, t_burn, s, h)
+    if isinstance(s, tank_ideal.IdealTankState) and s.liquid and new.liquid_mol <= 0.0:
+        frac = s.liquid_mol / (s.liquid_mol - new.liquid_mol) if s.liquid_mol > 0 else 0.0
+        part = rk4_step(rate, t_burn, s, frac * h).without_liquid() if frac > 0 else \
+            s.without_liquid()
+        if frac < 1.0:
+            part = rk4_step(rate, t_burn + frac * h, part, (1.0 - frac) * h)
+        return part
+    if isinstance(new, RegulatedTankState) and new.liquid_kg < 0.0:
+        # Expel exactly the remaining liquid (the flow stops when the tank runs dry).
+        return RegulatedTankState(0.0, s.n2o_out_kg + s.liquid_kg)
+    if isinstance(new, tank_real.RealTankState):
+        pr = props(new, t_burn + h)
+        hinted = tank_real.with_hint(new, pr.temperature_k)
+        props.last = (hinted, t_burn + h, pr)
+        return hinted
+    return new
+
+
+def _expelled(pr: TankProperties) -> tuple[float, float]:
+    return pr.n2o_expelled_kg, pr.helium_expelled_kg
+
+
+def step(s: FeedState, p: FeedParams, dt_s: float, chamber_pressure_pa: float,
+         valve_command: float) -> tuple[FeedState, FeedReport]:
+    """Advance the feed by ``dt_s`` with the chamber pressure and valve command held."""
+    props = _Props(p)
+    before = _expelled(props(s.tank, s.burn_time_s))
+    n = max(1, math.ceil(dt_s / p.max_substep_s - 1e-9))
+    h = dt_s / n
+    tank, pos, t_burn, started = s.tank, s.valve_position, s.burn_time_s, s.valve_started
+    for _ in range(n):
+        valve = mean_position(pos, valve_command, h, p.valve)
+        new_pos = slew(pos, valve_command, h, p.valve)
+        if not started and (new_pos > 0.0 or pos > 0.0):
+            started = True
+        if started:
+            tank = _substep(p, props, tank, t_burn, h, chamber_pressure_pa, valve)
+            t_burn += h
+        pos = new_pos
+    new_state = FeedState(tank, pos, t_burn, started)
+    return new_state, report(new_state, p, chamber_pressure_pa, dt_s, before, props)
+
+
+def report(s: FeedState, p: FeedParams, chamber_pressure_pa: float, dt_s: float = 0.0,
+           expelled_before: tuple[float, float] | None = None,
+           props: _Props | None = None) -> FeedReport:
+    """The reported feed state; flows are averages since ``expelled_before`` over ``dt_s``."""
+    pr = (props or _Props(p))(s.tank, s.burn_time_s)
+    phase = pr.phase
+    p1 = pr.pressure_pa - p.injector.feed_loss_pa
+    if phase is Phase.VAPOUR and (p1 <= chamber_pressure_pa or pr.vapour_mass_kg <= 0.0):
+        phase = Phase.EMPTY
+    n2o_rate = he_rate = 0.0
+    if expelled_before is not None and dt_s > 0.0:
+        n2o_rate = (pr.n2o_expelled_kg - expelled_before[0]) / dt_s
+        he_rate = (pr.helium_expelled_kg - expelled_before[1]) / dt_s
+    return FeedReport(pr, phase, n2o_rate, he_rate, s.valve_position, p1, chamber_pressure_pa)
+
+
+def with_valve(s: FeedState, position: float) -> FeedState:
+    """The same feed with the valve at ``position`` (tests and resets)."""
+    return replace(s, valve_position=position)

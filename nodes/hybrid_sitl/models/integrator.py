@@ -1,0 +1,74 @@
+"""Fixed-step explicit Runge-Kutta integration over typed states.
+
+A state is any object that knows how to move along a rate (:class:`OdeState`): it never has
+to be flattened to a bare array. The classical RK4 step
+
+    k1 = f(t, y)
+    k2 = f(t + h/2, y + h/2 k1)
+    k3 = f(t + h/2, y + h/2 k2)
+    k4 = f(t + h, y + h k3)
+    y(t + h) = y + h/6 (k1 + 2 k2 + 2 k3 + k4)
+
+is written with ``advanced(rate, dt)`` only (the last line as four chained advances, which
+is the same linear combination), so a state class needs just two methods. ``projected()``
+restores invariants once per step (e.g. a unit quaternion); it is not applied to the
+intermediate stages, which keeps the scheme exactly RK4 (fourth-order) for smooth problems.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from typing import Protocol, Self, TypeVar
+
+from hybrid_sitl.models.errors import require_positive
+
+__all__ = ["OdeState", "euler_step", "integrate", "rk4_step"]
+
+R_contra = TypeVar("R_contra", contravariant=True)
+S = TypeVar("S", bound="OdeState")
+R = TypeVar("R")
+
+
+class OdeState(Protocol[R_contra]):
+    """What the integrator needs from a state type."""
+
+    def advanced(self, rate: R_contra, dt_s: float) -> Self:
+        """The state ``self + dt_s * rate`` (no projection)."""
+        ...
+
+    def projected(self) -> Self:
+        """The state with its invariants restored (identity if it has none)."""
+        ...
+
+
+def rk4_step(derivative: Callable[[float, S], R], t_s: float, state: S, dt_s: float) -> S:
+    """One classical fourth-order Runge-Kutta step of size ``dt_s`` from ``(t_s, state)``."""
+    half = 0.5 * dt_s
+    k1 = derivative(t_s, state)
+    k2 = derivative(t_s + half, state.advanced(k1, half))
+    k3 = derivative(t_s + half, state.advanced(k2, half))
+    k4 = derivative(t_s + dt_s, state.advanced(k3, dt_s))
+    sixth = dt_s / 6.0
+    out = (state.advanced(k1, sixth).advanced(k2, 2.0 * sixth)
+           .advanced(k3, 2.0 * sixth).advanced(k4, sixth))
+    return out.projected()
+
+
+def euler_step(derivative: Callable[[float, S], R], t_s: float, state: S, dt_s: float) -> S:
+    """One explicit Euler step (first order; for convergence tests and debugging)."""
+    return state.advanced(derivative(t_s, state), dt_s).projected()
+
+
+def integrate(derivative: Callable[[float, S], R], t0_s: float, state: S, t1_s: float,
+              max_step_s: float, step: Callable[..., S] = rk4_step) -> S:
+    """Integrate from ``t0_s`` to ``t1_s`` in equal steps no longer than ``max_step_s``."""
+    require_positive("max_step_s", max_step_s)
+    span = t1_s - t0_s
+    if span <= 0.0:
+        return state
+    n = max(1, math.ceil(span / max_step_s - 1e-9))
+    h = span / n
+    for i in range(n):
+        state = step(derivative, t0_s + i * h, state, h)
+    return state

@@ -1,0 +1,98 @@
+"""Pressure transducer behind a pneumatic tube: second-order lag plus noise (USU section 4.2).
+
+Whitmore and Fox (via the USU thesis, section 4.2-4.3) model the tube/transducer as a linear
+second-order system; the sensed pressure y follows the true pressure u as
+
+    y'' + 2 zeta w_n y' + w_n^2 y = w_n^2 u,
+
+over-damped in the USU data: zeta = 1.7025, w_n = 31.12 rad/s (Table 4.1 means). Its response
+to a step from P_0ss down to P_inf is USU eq. 4.5,
+
+    y(t) = P_inf + (P_0ss - P_inf) e^(-zeta w_n t) [zeta / sqrt(zeta^2 - 1)
+           sinh(sqrt(zeta^2 - 1) w_n t) + cosh(sqrt(zeta^2 - 1) w_n t)],
+
+which the unit test checks. The filter is discretised exactly for an input held constant
+over each interval (zero-order hold: matrix exponential), so the response does not depend
+on the sample rate. Readings add seeded Gaussian noise and a constant bias.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+from scipy.linalg import expm
+
+from hybrid_sitl.models.errors import require, require_non_negative, require_positive
+
+__all__ = ["TransducerParams", "TransducerState", "advance", "initial_state", "reading",
+           "step_response_pa"]
+
+
+@dataclass(frozen=True, slots=True)
+class TransducerParams:
+    """Lag, noise and sample rate of one pressure channel."""
+
+    damping_ratio: float = 1.7025            # USU Table 4.1 mean
+    natural_frequency_rad_s: float = 31.12   # USU Table 4.1 mean
+    noise_std_pa: float = 0.0
+    bias_pa: float = 0.0
+    rate_hz: float = 100.0
+
+    def __post_init__(self) -> None:
+        require_positive("damping_ratio", self.damping_ratio)
+        require_positive("natural_frequency_rad_s", self.natural_frequency_rad_s)
+        require_non_negative("noise_std_pa", self.noise_std_pa)
+        require(math.isfinite(self.bias_pa), "bias_pa", self.bias_pa, "must be finite")
+        require_positive("rate_hz", self.rate_hz)
+
+
+@dataclass(frozen=True, slots=True)
+class TransducerState:
+    """Sensed pressure and its rate (the filter state)."""
+
+    pressure_pa: float
+    rate_pa_s: float = 0.0
+
+
+def initial_state(pressure_pa: float) -> TransducerState:
+    """At rest at ``pressure_pa``."""
+    return TransducerState(pressure_pa, 0.0)
+
+
+@lru_cache(maxsize=64)
+def _zoh(zeta: float, wn: float, dt_s: float) -> tuple[np.ndarray, np.ndarray]:
+    a = np.array([[0.0, 1.0], [-wn * wn, -2.0 * zeta * wn]])
+    b = np.array([[0.0], [wn * wn]])
+    m = np.zeros((3, 3))
+    m[:2, :2] = a * dt_s
+    m[:2, 2:] = b * dt_s
+    e = expm(m)
+    return e[:2, :2].copy(), e[:2, 2].copy()
+
+
+def advance(s: TransducerState, true_pressure_pa: float, dt_s: float,
+            p: TransducerParams) -> TransducerState:
+    """The filter state ``dt_s`` later with the true pressure held at ``true_pressure_pa``."""
+    if dt_s <= 0.0:
+        return s
+    ad, bd = _zoh(p.damping_ratio, p.natural_frequency_rad_s, dt_s)
+    y, v = s.pressure_pa, s.rate_pa_s
+    return TransducerState(ad[0, 0] * y + ad[0, 1] * v + bd[0] * true_pressure_pa,
+                           ad[1, 0] * y + ad[1, 1] * v + bd[1] * true_pressure_pa)
+
+
+def reading(s: TransducerState, p: TransducerParams, rng: np.random.Generator) -> float:
+    """One sample: lagged pressure + bias + N(0, noise_std_pa^2)."""
+    noise = rng.normal(0.0, p.noise_std_pa) if p.noise_std_pa > 0.0 else 0.0
+    return s.pressure_pa + p.bias_pa + noise
+
+
+def step_response_pa(t_s: float, p0_pa: float, p_inf_pa: float, zeta: float,
+                     wn: float) -> float:
+    """USU eq. 4.5 (over-damped, zeta > 1): the analytic decay from p0 to p_inf."""
+    q = math.sqrt(zeta * zeta - 1.0)
+    return p_inf_pa + (p0_pa - p_inf_pa) * math.exp(-zeta * wn * t_s) * (
+        zeta / q * math.sinh(q * wn * t_s) + math.cosh(q * wn * t_s))

@@ -1,0 +1,339 @@
+"""Rigid-body equations of motion: 6-DOF (quaternion), 1-DOF vertical, 3-DOF attitude only.
+
+Frames (REP-103): the world frame is ENU with its origin at the launch pad; the body frame
+is FLU (x out of the nose, z "up" when the rocket lies level). The attitude is the unit
+quaternion ``q = (w, x, y, z)`` (scalar first) that rotates body vectors into the world:
+``v_enu = R(q) v_flu``.
+
+Equations (USU ACS thesis eqs 2.5-2.9 for the rotation; Newton for the translation; the
+state is the centre of mass, so the CG's slow motion inside the body is not integrated):
+
+    d(position_enu)/dt = velocity_enu
+    d(velocity_enu)/dt = force_enu / m
+    dq/dt              = 1/2 q (x) (0, omega_flu)          (quaternion kinematics)
+    d(omega_flu)/dt    = I^-1 (moment_flu - omega_flu x I omega_flu)   (Euler's equations)
+
+The rate of change of the inertia tensor (and jet damping) is not included: I varies
+slowly on a burn time scale and enters through the mass properties each bus step.
+
+The 1-DOF vertical mode (VT paper section 1.4; Stanford paper's 1-DOF flight) integrates
+height and vertical velocity only; the 3-DOF attitude mode (USU thesis chapter 2) the
+quaternion and body rates only, with the translation frozen.
+
+States are frozen dataclasses with named fields; the integrator (``models.integrator``)
+moves them with ``advanced(rate, dt)`` and re-normalises the quaternion in ``projected()``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from hybrid_sitl.models.errors import ParameterError, require, require_positive
+
+__all__ = [
+    "AttitudeRate",
+    "AttitudeState",
+    "BodyMass",
+    "RigidBodyRate",
+    "RigidBodyState",
+    "VerticalRate",
+    "VerticalState",
+    "attitude_derivative",
+    "derivative",
+    "kinetic_energy_j",
+    "quat_from_axis_angle",
+    "quat_from_elevation_azimuth",
+    "quat_multiply",
+    "quat_to_matrix",
+    "rotate_to_body",
+    "rotate_to_world",
+    "vertical_derivative",
+]
+
+
+# --- quaternions ---------------------------------------------------------------------------
+
+def quat_multiply(p: np.ndarray, q: np.ndarray) -> np.ndarray:
+    """Hamilton product p (x) q of two (w, x, y, z) quaternions."""
+    pw, px, py, pz = p
+    qw, qx, qy, qz = q
+    return np.array([
+        pw * qw - px * qx - py * qy - pz * qz,
+        pw * qx + px * qw + py * qz - pz * qy,
+        pw * qy - px * qz + py * qw + pz * qx,
+        pw * qz + px * qy - py * qx + pz * qw,
+    ])
+
+
+def quat_to_matrix(q: np.ndarray) -> np.ndarray:
+    """Rotation matrix R(q) (body -> world) of a unit (w, x, y, z) quaternion."""
+    w, x, y, z = q.tolist() if isinstance(q, np.ndarray) else q
+    return np.array([
+        [1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y - w * z), 2.0 * (x * z + w * y)],
+        [2.0 * (x * y + w * z), 1.0 - 2.0 * (x * x + z * z), 2.0 * (y * z - w * x)],
+        [2.0 * (x * z - w * y), 2.0 * (y * z + w * x), 1.0 - 2.0 * (x * x + y * y)],
+    ])
+
+
+def quat_from_axis_angle(axis: np.ndarray, angle_rad: float) -> np.ndarray:
+    """The unit quaternion of a rotation by ``angle_rad`` about ``axis`` (right hand)."""
+    a = np.asarray(axis, dtype=float)
+    n = float(np.linalg.norm(a))
+    if n == 0.0:
+        raise ParameterError("axis", a.tolist(), "must be a non-zero vector")
+    s = math.sin(0.5 * angle_rad) / n
+    return np.array([math.cos(0.5 * angle_rad), a[0] * s, a[1] * s, a[2] * s])
+
+
+def quat_from_elevation_azimuth(elevation_rad: float, azimuth_rad: float) -> np.ndarray:
+    """Attitude of a rocket whose nose (body x) points at ``elevation`` above the horizon and
+    ``azimuth`` (compass: clockwise from north). Body y stays horizontal (no bank).
+
+    R = Rz(psi) Ry(-elevation) with heading psi = pi/2 - azimuth measured from east, so
+    body x = (cos(el) sin(az), cos(el) cos(az), sin(el)) in ENU. Vertical: pitch -90 deg
+    about body y in REP-103 terms (a "90 deg pitch-up" rocket).
+    """
+    psi = 0.5 * math.pi - azimuth_rad
+    qz = np.array([math.cos(0.5 * psi), 0.0, 0.0, math.sin(0.5 * psi)])
+    qy = np.array([math.cos(-0.5 * elevation_rad), 0.0, math.sin(-0.5 * elevation_rad), 0.0])
+    return quat_multiply(qz, qy)
+
+
+def rotate_to_world(q: np.ndarray, v_flu: np.ndarray) -> np.ndarray:
+    """A body (FLU) vector expressed in the world (ENU) frame."""
+    return quat_to_matrix(q) @ v_flu
+
+
+def rotate_to_body(q: np.ndarray, v_enu: np.ndarray) -> np.ndarray:
+    """A world (ENU) vector expressed in the body (FLU) frame."""
+    return quat_to_matrix(q).T @ v_enu
+
+
+def _normalised(q: np.ndarray) -> np.ndarray:
+    n = math.sqrt(float(q @ q))
+    q = q / n
+    return q if q[0] >= 0.0 else -q
+
+
+def _vec3(name: str, v: object) -> np.ndarray:
+    a = np.asarray(v, dtype=float)
+    require(a.shape == (3,) and bool(np.all(np.isfinite(a))), name, v,
+            "must be 3 finite numbers")
+    return a
+
+
+# --- mass ----------------------------------------------------------------------------------
+
+@dataclass(frozen=True, slots=True)
+class BodyMass:
+    """Mass and inertia tensor about the CG in FLU, with the inverse cached."""
+
+    mass_kg: float
+    inertia_flu_kg_m2: np.ndarray
+    inverse_inertia_flu: np.ndarray = field(init=False, repr=False, compare=False)
+    inertia_rows: tuple = field(init=False, repr=False, compare=False)
+    inverse_rows: tuple = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        require_positive("mass_kg", self.mass_kg)
+        inertia = np.asarray(self.inertia_flu_kg_m2, dtype=float)
+        require(inertia.shape == (3, 3)
+                and float(np.max(np.abs(inertia - inertia.T))) <= 1e-9 * float(
+                    np.max(np.abs(inertia)) + 1e-300),
+                "inertia_flu_kg_m2", inertia.tolist(), "must be a symmetric 3x3 matrix")
+        try:
+            np.linalg.cholesky(inertia)
+        except np.linalg.LinAlgError:
+            raise ParameterError("inertia_flu_kg_m2", inertia.tolist(),
+                                 "must be positive definite") from None
+        object.__setattr__(self, "inertia_flu_kg_m2", inertia)
+        object.__setattr__(self, "inverse_inertia_flu", np.linalg.inv(inertia))
+        object.__setattr__(self, "inertia_rows", tuple(map(tuple, inertia.tolist())))
+        object.__setattr__(self, "inverse_rows",
+                           tuple(map(tuple, self.inverse_inertia_flu.tolist())))
+
+
+# --- 6-DOF ---------------------------------------------------------------------------------
+
+@dataclass(frozen=True, slots=True)
+class RigidBodyState:
+    """Position and velocity of the CG in the world, attitude and body rates."""
+
+    position_enu_m: np.ndarray
+    velocity_enu_m_s: np.ndarray
+    attitude_wxyz: np.ndarray
+    omega_flu_rad_s: np.ndarray
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "position_enu_m", _vec3("position_enu_m",
+                                                         self.position_enu_m))
+        object.__setattr__(self, "velocity_enu_m_s", _vec3("velocity_enu_m_s",
+                                                           self.velocity_enu_m_s))
+        object.__setattr__(self, "omega_flu_rad_s", _vec3("omega_flu_rad_s",
+                                                          self.omega_flu_rad_s))
+        q = np.asarray(self.attitude_wxyz, dtype=float)
+        require(q.shape == (4,) and bool(np.all(np.isfinite(q))) and float(q @ q) > 0.0,
+                "attitude_wxyz", self.attitude_wxyz, "must be a non-zero quaternion (w,x,y,z)")
+        object.__setattr__(self, "attitude_wxyz", q)
+
+    def advanced(self, rate: RigidBodyRate, dt_s: float) -> RigidBodyState:
+        """``self + dt_s * rate`` (quaternion not re-normalised)."""
+        return _fast_state(self.position_enu_m + dt_s * rate.velocity_enu_m_s,
+                           self.velocity_enu_m_s + dt_s * rate.acceleration_enu_m_s2,
+                           self.attitude_wxyz + dt_s * rate.attitude_rate_wxyz_per_s,
+                           self.omega_flu_rad_s + dt_s * rate.angular_acceleration_flu_rad_s2)
+
+    def projected(self) -> RigidBodyState:
+        """The same state with a unit quaternion."""
+        return _fast_state(self.position_enu_m, self.velocity_enu_m_s,
+                           _normalised(self.attitude_wxyz), self.omega_flu_rad_s)
+
+    def rotation(self) -> np.ndarray:
+        """R(q): body (FLU) -> world (ENU)."""
+        return quat_to_matrix(self.attitude_wxyz)
+
+    def nose_direction_enu(self) -> np.ndarray:
+        """Unit vector of body x in the world frame."""
+        return self.rotation()[:, 0]
+
+
+def _fast_state(p: np.ndarray, v: np.ndarray, q: np.ndarray, w: np.ndarray) -> RigidBodyState:
+    """Construct without validation (inside the integrator the arrays are known good)."""
+    s = object.__new__(RigidBodyState)
+    object.__setattr__(s, "position_enu_m", p)
+    object.__setattr__(s, "velocity_enu_m_s", v)
+    object.__setattr__(s, "attitude_wxyz", q)
+    object.__setattr__(s, "omega_flu_rad_s", w)
+    return s
+
+
+@dataclass(frozen=True, slots=True)
+class RigidBodyRate:
+    """Time derivative of :class:`RigidBodyState`, field by field."""
+
+    velocity_enu_m_s: np.ndarray
+    acceleration_enu_m_s2: np.ndarray
+    attitude_rate_wxyz_per_s: np.ndarray
+    angular_acceleration_flu_rad_s2: np.ndarray
+
+
+def angular_acceleration(omega_flu_rad_s: np.ndarray, moment_flu_nm: np.ndarray,
+                         mass: BodyMass) -> np.ndarray:
+    """Euler's equations I w' = M - w x (I w) (USU eq. 2.7) solved for w'.
+
+    Written out in floats: numpy's cross and matmul cost more than the arithmetic on 3x3.
+    """
+    wx, wy, wz = omega_flu_rad_s.tolist()
+    mx, my, mz = moment_flu_nm.tolist()
+    (a, b, c), (d, e, f), (g, h, i) = mass.inertia_rows
+    hx, hy, hz = a * wx + b * wy + c * wz, d * wx + e * wy + f * wz, g * wx + h * wy + i * wz
+    rx = mx - (wy * hz - wz * hy)
+    ry = my - (wz * hx - wx * hz)
+    rz = mz - (wx * hy - wy * hx)
+    (a, b, c), (d, e, f), (g, h, i) = mass.inverse_rows
+    return np.array([a * rx + b * ry + c * rz, d * rx + e * ry + f * rz,
+                     g * rx + h * ry + i * rz])
+
+
+def quaternion_rate(q: np.ndarray, omega_flu_rad_s: np.ndarray) -> np.ndarray:
+    """dq/dt = 1/2 q (x) (0, w) for body rates w (USU eq. 2.9 in Hamilton form)."""
+    wx, wy, wz = omega_flu_rad_s.tolist()
+    qw, qx, qy, qz = q.tolist()
+    return np.array([
+        -0.5 * (qx * wx + qy * wy + qz * wz),
+        0.5 * (qw * wx + qy * wz - qz * wy),
+        0.5 * (qw * wy - qx * wz + qz * wx),
+        0.5 * (qw * wz + qx * wy - qy * wx),
+    ])
+
+
+def derivative(t_s: float, state: RigidBodyState, force_enu_n: np.ndarray,
+               moment_flu_nm: np.ndarray, mass: BodyMass) -> RigidBodyRate:
+    """6-DOF rates for the total force (world) and moment about the CG (body)."""
+    del t_s
+    return RigidBodyRate(
+        velocity_enu_m_s=state.velocity_enu_m_s,
+        acceleration_enu_m_s2=force_enu_n / mass.mass_kg,
+        attitude_rate_wxyz_per_s=quaternion_rate(state.attitude_wxyz, state.omega_flu_rad_s),
+        angular_acceleration_flu_rad_s2=angular_acceleration(state.omega_flu_rad_s,
+                                                             moment_flu_nm, mass),
+    )
+
+
+def kinetic_energy_j(state: RigidBodyState, mass: BodyMass) -> float:
+    """Translational plus rotational kinetic energy."""
+    w = state.omega_flu_rad_s
+    v = state.velocity_enu_m_s
+    return 0.5 * mass.mass_kg * float(v @ v) + 0.5 * float(w @ (mass.inertia_flu_kg_m2 @ w))
+
+
+# --- 1-DOF vertical ------------------------------------------------------------------------
+
+@dataclass(frozen=True, slots=True)
+class VerticalState:
+    """Height of the CG above the pad and its vertical velocity (VT paper's h, v)."""
+
+    height_m: float
+    velocity_up_m_s: float
+
+    def advanced(self, rate: VerticalRate, dt_s: float) -> VerticalState:
+        """``self + dt_s * rate``."""
+        return VerticalState(self.height_m + dt_s * rate.velocity_up_m_s,
+                             self.velocity_up_m_s + dt_s * rate.acceleration_up_m_s2)
+
+    def projected(self) -> VerticalState:
+        """No invariants."""
+        return self
+
+
+@dataclass(frozen=True, slots=True)
+class VerticalRate:
+    """Time derivative of :class:`VerticalState`."""
+
+    velocity_up_m_s: float
+    acceleration_up_m_s2: float
+
+
+def vertical_derivative(t_s: float, state: VerticalState, force_up_n: float,
+                        mass_kg: float) -> VerticalRate:
+    """dh/dt = v, dv/dt = F / m (VT paper section 1.4)."""
+    del t_s
+    return VerticalRate(state.velocity_up_m_s, force_up_n / mass_kg)
+
+
+# --- 3-DOF attitude ------------------------------------------------------------------------
+
+@dataclass(frozen=True, slots=True)
+class AttitudeState:
+    """Attitude quaternion and body rates (USU thesis chapter 2)."""
+
+    attitude_wxyz: np.ndarray
+    omega_flu_rad_s: np.ndarray
+
+    def advanced(self, rate: AttitudeRate, dt_s: float) -> AttitudeState:
+        """``self + dt_s * rate`` (quaternion not re-normalised)."""
+        return AttitudeState(self.attitude_wxyz + dt_s * rate.attitude_rate_wxyz_per_s,
+                             self.omega_flu_rad_s + dt_s * rate.angular_acceleration_flu_rad_s2)
+
+    def projected(self) -> AttitudeState:
+        """The same state with a unit quaternion."""
+        return AttitudeState(_normalised(self.attitude_wxyz), self.omega_flu_rad_s)
+
+
+@dataclass(frozen=True, slots=True)
+class AttitudeRate:
+    """Time derivative of :class:`AttitudeState`."""
+
+    attitude_rate_wxyz_per_s: np.ndarray
+    angular_acceleration_flu_rad_s2: np.ndarray
+
+
+def attitude_derivative(t_s: float, state: AttitudeState, moment_flu_nm: np.ndarray,
+                        mass: BodyMass) -> AttitudeRate:
+    """Quaternion kinematics and Euler's equations with the translation frozen."""
+    del t_s
+    return AttitudeRate(quaternion_rate(state.attitude_wxyz, state.omega_flu_rad_s),
+                        angular_acceleration(state.omega_flu_rad_s, moment_flu_nm, mass))

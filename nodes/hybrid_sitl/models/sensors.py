@@ -1,0 +1,285 @@
+"""Seeded sensor models (IMU, barometer, GPS), each sampling at its own rate.
+
+Every sensor runs on its own schedule: sample ``k`` is due at ``k * period_ns`` with
+``period_ns = round(1e9 / rate_hz)``, independent of the bus step. ``due(t_ns)`` says whether
+a sample is due at or before ``t_ns``; ``sample(t_ns, ...truth...)`` returns the next due
+message (stamped with its scheduled time) or None; ``samples(...)`` returns all that are due
+(call them from the vehicle's internal substeps to get truth at the sample times). The
+message dicts are the core of sensor_msgs/Imu, FluidPressure and NavSatFix (field names
+of the ROS types, ``hybrid_sitl.components.base.header``). All randomness comes from the
+generator passed in, drawn in a fixed order per sample, so a seed gives the same stream.
+
+Noise models:
+- IMU (FLU, ``base_link``): measured = clip(truth + bias + white, +-range), per axis.
+  White noise std = noise density * sqrt(rate) (a continuous white PSD sampled at the
+  rate); bias = turn-on bias drawn once from N(0, bias_std) plus a random walk with
+  increments N(0, (random walk density)^2 / rate). The accelerometer measures specific
+  force ``f = R^T (a - g)`` (``specific_force_flu``): at rest on the pad pointing up it reads
+  +g along body x. No orientation: ``orientation_covariance[0] = -1`` (REP-145).
+- Barometer: static pressure through a first-order lag (time constant ``lag_s``, exact
+  discretisation ``p += (1 - exp(-dt/lag)) (p_true - p)``) plus bias plus white noise.
+- GPS (NavSatFix, ``gps``): the ENU truth plus white noise (horizontal std in east and
+  north, vertical std in up), converted to WGS84 latitude/longitude/ellipsoidal height about
+  the launch site by ENU -> ECEF -> geodetic (``hybrid_sitl.models.geodesy``); diagonal
+  known covariance in ENU (NavSatFix's east, north, up order).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from hybrid_sitl.components.base import header
+from hybrid_sitl.models.errors import (
+    require,
+    require_non_negative,
+    require_positive,
+    require_range,
+)
+from hybrid_sitl.models.geodesy import enu_to_geodetic
+from hybrid_sitl.timebase import NS_PER_S
+
+__all__ = [
+    "BaroParams",
+    "Barometer",
+    "Gps",
+    "GpsParams",
+    "Imu",
+    "ImuParams",
+    "specific_force_flu",
+]
+
+STATUS_FIX = 0
+SERVICE_GPS = 1
+COVARIANCE_TYPE_DIAGONAL_KNOWN = 2
+
+
+def specific_force_flu(acceleration_enu_m_s2: np.ndarray, gravity_enu_m_s2: np.ndarray,
+                       world_from_body: np.ndarray) -> np.ndarray:
+    """Specific force in FLU: R^T (a - g), R the body-to-world rotation matrix (3x3).
+
+    ``gravity_enu_m_s2`` is the gravitational acceleration, e.g. (0, 0, -9.81); at rest
+    (a = 0) the result is R^T (0, 0, +9.81): +9.81 along body x for a vertical rocket.
+    """
+    a = np.asarray(acceleration_enu_m_s2, float) - np.asarray(gravity_enu_m_s2, float)
+    return np.asarray(world_from_body, float).T @ a
+
+
+def _vec(v: np.ndarray) -> dict[str, float]:
+    return {"x": float(v[0]), "y": float(v[1]), "z": float(v[2])}
+
+
+def _diag9(variances: np.ndarray) -> list[float]:
+    out = [0.0] * 9
+    out[0], out[4], out[8] = (float(x) for x in variances)
+    return out
+
+
+class _Scheduled:
+    """Sample-time bookkeeping shared by the sensors."""
+
+    def __init__(self, rate_hz: float) -> None:
+        self.period_ns = max(round(NS_PER_S / rate_hz), 1)
+        self.next_sample_ns = 0
+
+    def due(self, t_ns: int) -> bool:
+        """True if a sample is due at or before ``t_ns``."""
+        return self.next_sample_ns <= t_ns
+
+    def _take(self, t_ns: int) -> int | None:
+        if self.next_sample_ns > t_ns:
+            return None
+        stamp = self.next_sample_ns
+        self.next_sample_ns += self.period_ns
+        return stamp
+
+
+@dataclass(frozen=True, slots=True)
+class ImuParams:
+    """IMU: rate, white-noise densities, turn-on bias std, bias random walk, ranges."""
+
+    rate_hz: float = 400.0
+    accel_noise_density_m_s2_rthz: float = 2.0e-3
+    gyro_noise_density_rad_s_rthz: float = 1.0e-4
+    accel_bias_std_m_s2: float = 0.02
+    gyro_bias_std_rad_s: float = 1.0e-3
+    accel_bias_random_walk_m_s3_rthz: float = 1.0e-4
+    gyro_bias_random_walk_rad_s2_rthz: float = 1.0e-5
+    accel_range_m_s2: float = 160.0
+    gyro_range_rad_s: float = 35.0
+    frame_id: str = "base_link"
+
+    def __post_init__(self) -> None:
+        require_range("rate_hz", self.rate_hz, 1.0, 10_000.0)
+        for name in ("accel_noise_density_m_s2_rthz", "gyro_noise_density_rad_s_rthz",
+                     "accel_bias_std_m_s2", "gyro_bias_std_rad_s",
+                     "accel_bias_random_walk_m_s3_rthz", "gyro_bias_random_walk_rad_s2_rthz"):
+            require_non_negative(name, getattr(self, name))
+        require_positive("accel_range_m_s2", self.accel_range_m_s2)
+        require_positive("gyro_range_rad_s", self.gyro_range_rad_s)
+
+
+class Imu(_Scheduled):
+    """Accelerometer (specific force) and gyro in FLU with noise, bias, random walk, range."""
+
+    def __init__(self, params: ImuParams, rng: np.random.Generator) -> None:
+        super().__init__(params.rate_hz)
+        self.params = params
+        self._rng = rng
+        p = params
+        self.accel_bias_m_s2 = p.accel_bias_std_m_s2 * rng.standard_normal(3)
+        self.gyro_bias_rad_s = p.gyro_bias_std_rad_s * rng.standard_normal(3)
+        sqrt_rate = math.sqrt(p.rate_hz)
+        self.accel_noise_std_m_s2 = p.accel_noise_density_m_s2_rthz * sqrt_rate
+        self.gyro_noise_std_rad_s = p.gyro_noise_density_rad_s_rthz * sqrt_rate
+        self._accel_walk = p.accel_bias_random_walk_m_s3_rthz / sqrt_rate
+        self._gyro_walk = p.gyro_bias_random_walk_rad_s2_rthz / sqrt_rate
+
+    def sample(self, t_ns: int, *, specific_force_flu_m_s2: np.ndarray,
+               omega_flu_rad_s: np.ndarray) -> dict[str, Any] | None:
+        """The next due sensor_msgs/Imu dict, or None if no sample is due by ``t_ns``."""
+        stamp = self._take(t_ns)
+        if stamp is None:
+            return None
+        p = self.params
+        n = self._rng.standard_normal(12)
+        self.accel_bias_m_s2 = self.accel_bias_m_s2 + self._accel_walk * n[0:3]
+        self.gyro_bias_rad_s = self.gyro_bias_rad_s + self._gyro_walk * n[3:6]
+        accel = np.asarray(specific_force_flu_m_s2, float) + self.accel_bias_m_s2 + \
+            self.accel_noise_std_m_s2 * n[6:9]
+        gyro = np.asarray(omega_flu_rad_s, float) + self.gyro_bias_rad_s + \
+            self.gyro_noise_std_rad_s * n[9:12]
+        accel = np.clip(accel, -p.accel_range_m_s2, p.accel_range_m_s2)
+        gyro = np.clip(gyro, -p.gyro_range_rad_s, p.gyro_range_rad_s)
+        orientation_cov = [0.0] * 9
+        orientation_cov[0] = -1.0
+        return {
+            "header": header(stamp, p.frame_id),
+            "orientation": {"x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0},
+            "orientation_covariance": orientation_cov,
+            "angular_velocity": _vec(gyro),
+            "angular_velocity_covariance": _diag9(np.full(3, self.gyro_noise_std_rad_s ** 2)),
+            "linear_acceleration": _vec(accel),
+            "linear_acceleration_covariance": _diag9(
+                np.full(3, self.accel_noise_std_m_s2 ** 2)),
+        }
+
+    def samples(self, t_ns: int, *, specific_force_flu_m_s2: np.ndarray,
+                omega_flu_rad_s: np.ndarray) -> list[dict[str, Any]]:
+        """Every sample due by ``t_ns``, all from the same truth."""
+        out = []
+        while self.due(t_ns):
+            out.append(self.sample(t_ns, specific_force_flu_m_s2=specific_force_flu_m_s2,
+                                   omega_flu_rad_s=omega_flu_rad_s))
+        return out
+
+
+@dataclass(frozen=True, slots=True)
+class BaroParams:
+    """Barometer: rate, white-noise std, constant bias and first-order lag."""
+
+    rate_hz: float = 50.0
+    noise_std_pa: float = 2.0
+    bias_pa: float = 0.0
+    lag_s: float = 0.0
+    frame_id: str = "base_link"
+
+    def __post_init__(self) -> None:
+        require_range("rate_hz", self.rate_hz, 0.1, 10_000.0)
+        require_non_negative("noise_std_pa", self.noise_std_pa)
+        require(math.isfinite(self.bias_pa), "bias_pa", self.bias_pa, "must be finite")
+        require_non_negative("lag_s", self.lag_s)
+
+
+class Barometer(_Scheduled):
+    """Static pressure with lag, bias and noise (sensor_msgs/FluidPressure)."""
+
+    def __init__(self, params: BaroParams, rng: np.random.Generator) -> None:
+        super().__init__(params.rate_hz)
+        self.params = params
+        self._rng = rng
+        self._filtered_pa: float | None = None
+        dt = self.period_ns / NS_PER_S
+        self._gain = 1.0 if params.lag_s <= 0.0 else 1.0 - math.exp(-dt / params.lag_s)
+
+    def sample(self, t_ns: int, *, pressure_pa: float) -> dict[str, Any] | None:
+        """The next due FluidPressure dict (Pa), or None."""
+        stamp = self._take(t_ns)
+        if stamp is None:
+            return None
+        p = self.params
+        if self._filtered_pa is None:
+            self._filtered_pa = float(pressure_pa)
+        else:
+            self._filtered_pa += self._gain * (float(pressure_pa) - self._filtered_pa)
+        value = self._filtered_pa + p.bias_pa + p.noise_std_pa * float(
+            self._rng.standard_normal())
+        return {"header": header(stamp, p.frame_id), "fluid_pressure": value,
+                "variance": p.noise_std_pa ** 2}
+
+    def samples(self, t_ns: int, *, pressure_pa: float) -> list[dict[str, Any]]:
+        """Every sample due by ``t_ns``."""
+        out = []
+        while self.due(t_ns):
+            out.append(self.sample(t_ns, pressure_pa=pressure_pa))
+        return out
+
+
+@dataclass(frozen=True, slots=True)
+class GpsParams:
+    """GPS receiver: rate, noise, and the launch site (WGS84 geodetic, ellipsoidal height)."""
+
+    latitude_deg: float = 35.0
+    longitude_deg: float = -117.8
+    ellipsoid_height_m: float = 0.0
+    rate_hz: float = 10.0
+    horizontal_noise_std_m: float = 2.5
+    vertical_noise_std_m: float = 5.0
+    frame_id: str = "gps"
+
+    def __post_init__(self) -> None:
+        require_range("latitude_deg", self.latitude_deg, -90.0, 90.0)
+        require_range("longitude_deg", self.longitude_deg, -180.0, 180.0)
+        require_range("ellipsoid_height_m", self.ellipsoid_height_m, -500.0, 10_000.0)
+        require_range("rate_hz", self.rate_hz, 0.1, 50.0)
+        require_non_negative("horizontal_noise_std_m", self.horizontal_noise_std_m)
+        require_non_negative("vertical_noise_std_m", self.vertical_noise_std_m)
+
+
+class Gps(_Scheduled):
+    """Position fix (sensor_msgs/NavSatFix) from the ENU truth."""
+
+    def __init__(self, params: GpsParams, rng: np.random.Generator) -> None:
+        super().__init__(params.rate_hz)
+        self.params = params
+        self._rng = rng
+        p = params
+        self._std = np.array([p.horizontal_noise_std_m, p.horizontal_noise_std_m,
+                              p.vertical_noise_std_m])
+
+    def sample(self, t_ns: int, *, position_enu_m: np.ndarray) -> dict[str, Any] | None:
+        """The next due NavSatFix dict, or None."""
+        stamp = self._take(t_ns)
+        if stamp is None:
+            return None
+        p = self.params
+        enu = np.asarray(position_enu_m, float) + self._std * self._rng.standard_normal(3)
+        lat, lon, alt = enu_to_geodetic(enu, p.latitude_deg, p.longitude_deg,
+                                        p.ellipsoid_height_m)
+        return {
+            "header": header(stamp, p.frame_id),
+            "status": {"status": STATUS_FIX, "service": SERVICE_GPS},
+            "latitude": lat, "longitude": lon, "altitude": alt,
+            "position_covariance": _diag9(self._std ** 2),
+            "position_covariance_type": COVARIANCE_TYPE_DIAGONAL_KNOWN,
+        }
+
+    def samples(self, t_ns: int, *, position_enu_m: np.ndarray) -> list[dict[str, Any]]:
+        """Every sample due by ``t_ns``."""
+        out = []
+        while self.due(t_ns):
+            out.append(self.sample(t_ns, position_enu_m=position_enu_m))
+        return out

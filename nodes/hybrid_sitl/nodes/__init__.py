@@ -1,0 +1,1 @@
+"""Thin rclpy wrappers: messages <-> component calls, nothing else. One Node class per file."""

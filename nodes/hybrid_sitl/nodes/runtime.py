@@ -1,0 +1,82 @@
+"""Start-up and main loop shared by every node: parameters, errors, the Jazzy shutdown form."""
+
+from __future__ import annotations
+
+import array
+import signal
+import sys
+from collections.abc import Callable
+from typing import Any
+
+import rclpy
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.signals import SignalHandlerOptions
+from rclpy.node import Node
+
+from hybrid_sitl.models.errors import ParameterError
+from hybrid_sitl.params import unflatten
+
+EXIT_BAD_INPUT = 2
+# Parameters rclpy declares on every node; not ours to validate.
+ROS_BUILTIN = ("use_sim_time", "start_type_description_service")
+
+
+def node_parameters(node: Node) -> dict[str, Any]:
+    """All parameter overrides of ``node`` as a nested mapping (dotted names unflattened)."""
+    flat = {}
+    for name, param in node.get_parameters_by_prefix("").items():
+        value = param.value
+        if isinstance(value, (array.array, tuple)) or type(value).__name__ == "ndarray":
+            value = list(value)
+        flat[name] = value
+    for name in ROS_BUILTIN:
+        flat.pop(name, None)
+    flat = {k: v for k, v in flat.items() if not k.startswith("qos_overrides.")}
+    return unflatten(flat)
+
+
+def _node_name_from_argv() -> str:
+    for arg in sys.argv:
+        if arg.startswith("__node:="):
+            return arg.split(":=", 1)[1]
+    return "node"
+
+
+def run(make_node: Callable[[], Node], spin: Callable[[Node, SingleThreadedExecutor], None]
+        ) -> None:
+    """Create the node, spin it with ``spin`` and shut down cleanly (exit 2 on bad input).
+
+    SIGINT and SIGTERM both raise KeyboardInterrupt in the main thread and leave the ROS
+    context alive, so a node's ``close()`` can still talk to DDS (the recorder drains the
+    last step and finalises its bag there).
+    """
+    def interrupt(signum: int, frame: Any) -> None:
+        raise KeyboardInterrupt
+
+    signal.signal(signal.SIGTERM, interrupt)
+    signal.signal(signal.SIGINT, interrupt)
+    rclpy.init(args=sys.argv, signal_handler_options=SignalHandlerOptions.NO)
+    node = None
+    code = 0
+    try:
+        node = make_node()
+        executor = SingleThreadedExecutor()
+        executor.add_node(node)
+        spin(node, executor)
+        code = getattr(node, "exit_code", 0)
+    except ParameterError as exc:
+        name = node.get_name() if node is not None else _node_name_from_argv()
+        print(f"{name}: bad parameter {exc}", file=sys.stderr)
+        code = EXIT_BAD_INPUT
+    except (KeyboardInterrupt, ExternalShutdownException):
+        code = getattr(node, "exit_code", 0) if node is not None else 0
+    finally:
+        signal.signal(signal.SIGINT, signal.SIG_IGN)   # a second Ctrl-C must not cut close()
+        signal.signal(signal.SIGTERM, signal.SIG_IGN)
+        if node is not None:
+            close = getattr(node, "close", None)
+            if close is not None:
+                close()
+            node.destroy_node()
+        rclpy.try_shutdown()
+    sys.exit(code)

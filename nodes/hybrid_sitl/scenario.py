@@ -1,0 +1,64 @@
+"""Load and fully validate a scenario before anything runs (one-line errors, exit 2)."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from hybrid_sitl.components.registry import COMPONENTS
+from hybrid_sitl.engine.batch import build_components, build_run, scenario_nodes
+from hybrid_sitl.engine.conductor import RunParams, SimClockParams
+from hybrid_sitl.models.errors import ParameterError
+from hybrid_sitl.params import ALL_NODES, ScenarioError, load_yaml
+
+INFRASTRUCTURE = frozenset({"sim_clock", "bag_recorder", "mavlink_bridge", "bag_player"})
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A validated scenario: the parsed file, its nodes and its run parameters."""
+
+    path: Path
+    data: dict[str, Any]
+    nodes: tuple[str, ...]
+    run: RunParams
+    clock: SimClockParams
+
+    @property
+    def name(self) -> str:
+        """The scenario's name (file stem)."""
+        return self.path.stem
+
+
+def load(path: str | Path, *, seed: int | None = None, t_end_s: float | None = None,
+         without: tuple[str, ...] = ()) -> Scenario:
+    """Parse and validate every parameter of every node; raise ScenarioError (one line)."""
+    path = Path(path)
+    data = load_yaml(path)
+    for section in data:
+        if section == ALL_NODES or section in COMPONENTS or section in INFRASTRUCTURE:
+            continue
+        if isinstance(data[section], Mapping) and "component_class" in data[section]:
+            continue
+        known = ", ".join(sorted(set(COMPONENTS) | INFRASTRUCTURE))
+        raise ScenarioError(f"{path}: unknown node section '{section}' (known: {known})")
+    nodes = scenario_nodes(data)
+    for name in without:
+        if name not in nodes:
+            raise ScenarioError(f"{path}: --without {name}: the scenario runs no such node "
+                                f"(it runs: {', '.join(nodes)})")
+    nodes = tuple(n for n in nodes if n not in without)
+    where = "sim_clock"
+    try:
+        run, clock = build_run(data, seed, t_end_s)
+        for name in nodes:
+            where = name
+            build_components(data, (name,), run)
+    except ParameterError as exc:
+        section = where if where in data or where == "sim_clock" else ALL_NODES
+        if exc.param in ("step_s", "seed"):
+            section = ALL_NODES
+        raise ScenarioError(f"{path}: {section}.{exc}") from None
+    return Scenario(path, data, nodes, run, clock)

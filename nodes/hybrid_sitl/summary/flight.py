@@ -1,0 +1,69 @@
+"""Flight-computer summary: its events with the true altitude then, and its apogee estimate.
+
+Keys:
+- ``events``: one ``{name, time_s, altitude_m}`` per ``/fc/events`` message, in order;
+  ``time_s`` is the event's stamp, ``altitude_m`` the TRUE height above the pad at that time,
+  linearly interpolated in the recorded ``/vehicle/odom`` pose z (clamped to the first/last
+  sample; 0 when no odometry was recorded, e.g. a static fire).
+- ``fc_apogee_estimate_m``: the FC's apogee estimate (``apogee_altitude_m`` of the last
+  ``/fc/state``) once it has reported APOGEE, else None.
+- ``fc_final_phase``: name of the last published phase; ``fc_abort_reason``: the reason of
+  the first ABORT event, else None.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from hybrid_sitl.components.flight_phases import APOGEE, Phase
+from hybrid_sitl.engine.record import Record
+from hybrid_sitl.timebase import ns_to_s
+from hybrid_sitl.topics import FC_EVENTS, FC_STATE, ODOM
+
+REQUIRES = (FC_EVENTS, FC_STATE)
+
+
+def _stamp_ns(record: Record) -> int:
+    hdr = record.msg.get("header")
+    if isinstance(hdr, dict) and "stamp" in hdr:
+        return int(hdr["stamp"])
+    return int(record.t_ns)
+
+
+def true_altitude_m(records: Sequence[Record], times_s: Sequence[float]) -> list[float]:
+    """True height above the pad at ``times_s`` from recorded /vehicle/odom (0 if none)."""
+    t_odom, z_odom = [], []
+    for r in records:
+        if r.topic == ODOM:
+            t_odom.append(ns_to_s(_stamp_ns(r)))
+            z_odom.append(float(r.msg["pose"]["pose"]["position"]["z"]))
+    if not t_odom:
+        return [0.0 for _ in times_s]
+    order = np.argsort(np.asarray(t_odom), kind="stable")
+    t_arr, z_arr = np.asarray(t_odom)[order], np.asarray(z_odom)[order]
+    return [float(v) for v in np.interp(np.asarray(times_s, dtype=float), t_arr, z_arr)]
+
+
+def summarize(records: Sequence[Record]) -> dict[str, Any]:
+    """The flight-computer figures of a run (see the module docstring)."""
+    fc_events = [r for r in records if r.topic == FC_EVENTS]
+    times = [ns_to_s(_stamp_ns(r)) for r in fc_events]
+    alts = true_altitude_m(records, times)
+    events = [{"name": str(r.msg["name"]), "time_s": t, "altitude_m": z}
+              for r, t, z in zip(fc_events, times, alts, strict=True)]
+    states = [r for r in records if r.topic == FC_STATE]
+    last = states[-1].msg if states else None
+    apogee = None
+    if last is not None and any(e["name"] == APOGEE for e in events):
+        apogee = float(last["apogee_altitude_m"])
+    abort_reason = next((str(r.msg.get("detail", "")) for r in fc_events
+                         if r.msg["name"] == "ABORT"), None)
+    return {
+        "events": events,
+        "fc_apogee_estimate_m": apogee,
+        "fc_final_phase": Phase(int(last["phase"])).name if last is not None else None,
+        "fc_abort_reason": abort_reason,
+    }

@@ -1,0 +1,155 @@
+"""Flight figures from the recorded vehicle truth (/vehicle/environment, /vehicle/odom,
+/sim/events).
+
+Definitions (heights are the CG's, above the pad unless named ``..._asl``):
+- ``apogee_m``, ``apogee_time_s``: from the vehicle's APOGEE event (located inside the
+  integration substep); without it, the parabola through the three highest samples.
+- ``launch_altitude_m``: the pad above mean sea level.
+- ``max_q_pa``, ``max_q_time_s``, ``max_q_altitude_m``: the largest dynamic pressure of the
+  ascent (samples up to apogee; the VT paper's "Max q": a ballistic re-entry can exceed it
+  on the way down), located between samples by the parabola through the largest sample
+  and its two neighbours (its vertex if it lies between them); the altitude is the
+  parabola through the same three altitude samples at that time. A run that ends still
+  climbing has no apogee (None) and its whole record counts as ascent.
+- ``max_speed_m_s`` (odometry), ``max_mach``, ``max_acceleration_m_s2`` (magnitude of the
+  CG acceleration): sample maxima over the flight (these peak at burnout, a kink, where a
+  parabola would overshoot).
+- ``rail_exit_speed_m_s``, ``burnout_*``, ``landing_*``: from the RAIL_EXIT, BURNOUT and
+  TOUCHDOWN events (burnout: the main-motor thrust fell to ``burnout_thrust_fraction`` of
+  its peak; the state is the one at that motor message's time).
+- ``min_static_margin_cal``: the smallest static margin between rail exit and apogee.
+- ``parachute_deployments``: ``{stage, time_s, altitude_m}`` per deployed canopy (stage 1
+  drogue, 2 main, as hybrid_msgs/RecoveryCommand), at the command's time.
+Figures that a run did not reach are None.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import Any
+
+from hybrid_sitl import topics
+from hybrid_sitl.engine.record import Record
+from hybrid_sitl.timebase import ns_to_s
+
+__all__ = ["REQUIRES", "parse_detail", "summarize"]
+
+REQUIRES = (topics.ENVIRONMENT,)
+_STAGES = {"DROGUE_DEPLOYED": 1, "MAIN_DEPLOYED": 2}
+
+
+def parse_detail(detail: str) -> dict[str, float]:
+    """The ``key=value`` pairs of a vehicle FlightEvent's detail as floats."""
+    out = {}
+    for item in detail.split():
+        key, sep, value = item.partition("=")
+        if sep:
+            try:
+                out[key] = float(value)
+            except ValueError:
+                continue
+    return out
+
+
+def _parabola_peak(ts: Sequence[float], ys: Sequence[float], i: int
+                   ) -> tuple[float, float, tuple[float, float, float] | None]:
+    """(t, y) of the vertex of the parabola through samples i-1, i, i+1 (or sample i)."""
+    if i <= 0 or i >= len(ys) - 1:
+        return ts[i], ys[i], None
+    t0, t1, t2 = ts[i - 1], ts[i], ts[i + 1]
+    y0, y1, y2 = ys[i - 1], ys[i], ys[i + 1]
+    d = (t0 - t1) * (t0 - t2) * (t1 - t2)
+    a = (t2 * (y1 - y0) + t1 * (y0 - y2) + t0 * (y2 - y1)) / d
+    b = (t2 * t2 * (y0 - y1) + t1 * t1 * (y2 - y0) + t0 * t0 * (y1 - y2)) / d
+    if a >= 0.0:
+        return t1, y1, None
+    tv = -b / (2.0 * a)
+    if not t0 <= tv <= t2:
+        return t1, y1, None
+    return tv, _lagrange((t0, t1, t2), (y0, y1, y2), tv), (t0, t1, t2)
+
+
+def _lagrange(ts: tuple[float, float, float], ys: tuple[float, float, float], t: float
+              ) -> float:
+    t0, t1, t2 = ts
+    y0, y1, y2 = ys
+    return (y0 * (t - t1) * (t - t2) / ((t0 - t1) * (t0 - t2))
+            + y1 * (t - t0) * (t - t2) / ((t1 - t0) * (t1 - t2))
+            + y2 * (t - t0) * (t - t1) / ((t2 - t0) * (t2 - t1)))
+
+
+def _finite(x: float | None) -> float | None:
+    return None if x is None or not math.isfinite(x) else float(x)
+
+
+def summarize(records: Sequence[Record]) -> dict[str, Any]:
+    """The vehicle figures of a run (module docstring for the definitions)."""
+    env = [r for r in records if r.topic == topics.ENVIRONMENT]
+    odom = [r for r in records if r.topic == topics.ODOM]
+    events: dict[str, dict[str, float]] = {}
+    deployments = []
+    for r in records:
+        if r.topic != topics.SIM_EVENTS:
+            continue
+        kv = parse_detail(r.msg.get("detail", ""))
+        name = r.msg.get("name", "")
+        events.setdefault(name, kv)
+        if name in _STAGES:
+            deployments.append({"stage": _STAGES[name], "time_s": kv.get("t_s"),
+                                "altitude_m": kv.get("altitude_m")})
+    out: dict[str, Any] = {"parachute_deployments": deployments}
+    if not env:
+        return out
+    ts = [ns_to_s(r.t_ns) for r in env]
+    alt = [float(r.msg["altitude_agl_m"]) for r in env]
+    first = env[0].msg
+    out["launch_altitude_m"] = float(first["altitude_asl_m"]) - float(first["altitude_agl_m"])
+
+    if "APOGEE" in events:
+        out["apogee_m"] = events["APOGEE"].get("altitude_m")
+        out["apogee_time_s"] = events["APOGEE"].get("t_s")
+    else:
+        i = max(range(len(alt)), key=alt.__getitem__)
+        if i == len(alt) - 1 and len(alt) > 1:   # still climbing when the run ended
+            out["apogee_m"], out["apogee_time_s"] = None, None
+        else:
+            t_top, z_top, _ = _parabola_peak(ts, alt, i)
+            out["apogee_m"], out["apogee_time_s"] = z_top, t_top
+
+    t_apogee = out["apogee_time_s"]
+    n_asc = sum(1 for t in ts if t <= t_apogee) if t_apogee is not None else len(ts)
+    q = [float(r.msg["dynamic_pressure_pa"]) for r in env]
+    i = max(range(max(n_asc, 1)), key=q.__getitem__)
+    t_q, q_max, around = _parabola_peak(ts, q, i)
+    out["max_q_pa"] = q_max
+    out["max_q_time_s"] = t_q
+    out["max_q_altitude_m"] = (_lagrange(around, tuple(alt[i - 1:i + 2]), t_q)
+                               if around is not None else alt[i])
+
+    speeds = [math.sqrt(sum(r.msg["twist"]["twist"]["linear"][a] ** 2 for a in "xyz"))
+              for r in odom]
+    out["max_speed_m_s"] = max(speeds) if speeds else None
+    out["max_mach"] = max(float(r.msg["mach"]) for r in env)
+    out["max_acceleration_m_s2"] = max(math.sqrt(
+        float(r.msg["acceleration_east_m_s2"]) ** 2 + float(r.msg["acceleration_north_m_s2"])
+        ** 2 + float(r.msg["acceleration_up_m_s2"]) ** 2) for r in env)
+
+    rail_exit = events.get("RAIL_EXIT", {})
+    out["rail_exit_speed_m_s"] = rail_exit.get("speed_m_s")
+    burnout = events.get("BURNOUT", {})
+    out["burnout_time_s"] = burnout.get("t_s")
+    out["burnout_altitude_m"] = burnout.get("altitude_m")
+    out["burnout_speed_m_s"] = burnout.get("speed_m_s")
+
+    t_exit = rail_exit.get("t_s", math.inf)
+    margins = [float(r.msg["static_margin_cal"]) for r, t in zip(env, ts, strict=True)
+               if t_exit <= t <= (t_apogee if t_apogee is not None else math.inf)
+               and math.isfinite(float(r.msg["static_margin_cal"]))]
+    out["min_static_margin_cal"] = min(margins) if margins else None
+
+    touchdown = events.get("TOUCHDOWN", {})
+    out["landing_time_s"] = touchdown.get("t_s")
+    out["landing_speed_m_s"] = touchdown.get("speed_m_s")
+    out["landing_distance_m"] = touchdown.get("distance_m")
+    return {k: (_finite(v) if isinstance(v, float) else v) for k, v in out.items()}

@@ -1,0 +1,205 @@
+"""The motor component: contract (topics, per-step), ignition, thrust, conservation."""
+
+from __future__ import annotations
+
+import math
+import warnings
+
+import numpy as np
+import pytest
+from hybrid_sitl import topics
+from hybrid_sitl.components.motor import Motor, MotorParams
+from hybrid_sitl.models import grain as grain_model
+from hybrid_sitl.models.errors import ModelWarning, ParameterError
+from hybrid_sitl.params import build
+
+from .conftest import PHOENIX, static_fire
+
+
+def _motor(n2o_table, **extra):
+    return Motor(build(MotorParams, {**PHOENIX, **extra}), table=n2o_table)
+
+
+def test_no_ignition_no_thrust(n2o_table):
+    m = _motor(n2o_table)
+    states = static_fire(m, lambda t: 1.5, 1.0, 0.005, fire_at_s=-1.0)
+    assert max(s["thrust_n"] for s in states) == 0.0
+    assert not any(s["burning"] for s in states)
+    assert states[-1]["chamber_pressure_pa"] == pytest.approx(101325.0)
+    assert states[-1]["grain_mass_kg"] == pytest.approx(states[0]["grain_mass_kg"])
+
+
+def test_igniter_without_oxidiser_does_not_light(n2o_table):
+    m = _motor(n2o_table)
+    states = static_fire(m, lambda t: 0.0, 1.0, 0.005)
+    assert not any(s["burning"] for s in states)
+    assert states[-1]["igniter_burning"]
+
+
+def test_steady_state_pressure_is_mdot_cstar_over_at(n2o_table):
+    """At steady state Pc = (m_ox + m_f) eta c* / A_t and F = CF Pc A_t (HRPC eqs 17, 22, 23)."""
+    m = _motor(n2o_table)
+    s = static_fire(m, lambda t: 1.6, 2.0, 0.005)[-1]
+    at = math.pi / 4 * 0.0298 ** 2
+    mdot = s["oxidiser_mass_flow_kg_s"] + s["fuel_mass_flow_kg_s"]
+    assert s["burning"] and s["nozzle_regime"] == 3
+    assert s["chamber_pressure_pa"] == pytest.approx(mdot * s["c_star_m_s"] / at, rel=2e-3)
+    assert s["nozzle_mass_flow_kg_s"] == pytest.approx(mdot, rel=2e-3)
+    assert s["thrust_n"] == pytest.approx(s["thrust_coefficient"] * s["chamber_pressure_pa"]
+                                          * at, rel=1e-9)
+    assert 5.5 < s["of_ratio"] < 7.5
+    assert 25e5 < s["chamber_pressure_pa"] < 50e5
+
+
+def test_ignition_delay_and_state_flags(n2o_table):
+    m = _motor(n2o_table, ignition={"ignition_delay_s": 0.2})
+    states = static_fire(m, lambda t: 1.6, 1.0, 0.005)
+    first = next(i for i, s in enumerate(states) if s["burning"])
+    # flow first seen at step 1 (published at t0), igniter at step 1: lit 0.2 s later.
+    assert first * 0.005 == pytest.approx(0.005 + 0.2, abs=0.006)
+    assert states[-1]["ignited"] and not states[-1]["burnt_through"]
+
+
+def test_fuel_burned_equals_grain_volume_change_times_density(n2o_table):
+    m = _motor(n2o_table)
+    states = static_fire(m, lambda t: 1.6 if t < 3.0 else 0.0, 4.0, 0.005)
+    s0, s1 = states[0], states[-1]
+    p = m.params.grain
+    dv = p.port_count * math.pi * p.length_m * (
+        (s1["port_diameter_m"] / 2) ** 2 - (s0["port_diameter_m"] / 2) ** 2)
+    assert s1["fuel_burned_kg"] == pytest.approx(p.density_kg_m3 * dv, rel=1e-3)
+    assert s0["grain_mass_kg"] - s1["grain_mass_kg"] == pytest.approx(p.density_kg_m3 * dv,
+                                                                      rel=1e-9)
+    # flow seen from t = 0.005 s to 3.005 s (one-step lockstep delay), lit after 0.1 s
+    assert s1["oxidiser_burned_kg"] == pytest.approx(1.6 * (3.0 - 0.1), rel=2e-3)
+    assert not s1["burning"] and s1["thrust_n"] == 0.0
+
+
+def test_burn_through_ends_fuel_flow(n2o_table):
+    """A thin grain burns through: fuel flow stops, flame out, sliver mass is left."""
+    m = _motor(n2o_table, grain={**PHOENIX["grain"], "outer_diameter_m": 0.056,
+                                 "port_diameter_m": 0.05})
+    states = static_fire(m, lambda t: 1.6, 3.0, 0.005)
+    s = states[-1]
+    assert s["burnt_through"] and not s["burning"]
+    assert s["fuel_mass_flow_kg_s"] == 0.0
+    assert s["port_diameter_m"] == pytest.approx(0.056, rel=1e-9)
+    assert s["grain_mass_kg"] == pytest.approx(0.0, abs=1e-9)
+    assert s["thrust_n"] < 1.0
+
+
+def test_ambient_pressure_from_environment(n2o_table):
+    sea = static_fire(_motor(n2o_table), lambda t: 1.6, 1.0, 0.005)[-1]
+    with pytest.warns(ModelWarning, match="clamped"):     # lights at 1 kPa: below the table
+        vac = static_fire(_motor(n2o_table), lambda t: 1.6, 1.0, 0.005,
+                          environment=lambda t: 1000.0)[-1]
+    at = math.pi / 4 * 0.0298 ** 2
+    assert vac["ambient_pressure_pa"] == 1000.0
+    assert vac["thrust_n"] - sea["thrust_n"] == pytest.approx(
+        (101325.0 - 1000.0) * 5.99 * at, rel=0.02)
+
+
+def test_per_step_topics_and_empty_thruster_state(n2o_table):
+    m = _motor(n2o_table)
+    out = m.step(0, {})
+    assert len(out[topics.MOTOR_STATE]) == 1 and len(out[topics.THRUSTER_STATE]) == 1
+    ts = out[topics.THRUSTER_STATE][0]
+    assert ts["thrust_n"] == [] and ts["on"] == []
+    assert out[topics.CHAMBER_PRESSURE][0]["header"]["frame_id"] == "chamber"
+
+
+def test_chamber_pressure_sensor_rate(n2o_table):
+    m = _motor(n2o_table, chamber_pressure_sensor={"rate_hz": 50.0, "noise_std_pa": 100.0})
+    samples = []
+    for k in range(201):
+        samples += m.step(k * 5_000_000, {}).get(topics.CHAMBER_PRESSURE, [])
+    assert len(samples) == 51                          # 1 s at 50 Hz, both ends included
+    values = [s["fluid_pressure"] for s in samples]
+    assert 30.0 < float(np.std(values)) < 200.0        # the seeded noise (std 100 Pa)
+    assert abs(float(np.mean(values)) - 101325.0) < 60.0
+
+
+def test_chamber_pressure_sensor_lags(n2o_table):
+    """The transducer (second-order lag, USU Table 4.1) trails the chamber on the rise."""
+    m = _motor(n2o_table, chamber_pressure_sensor={"rate_hz": 200.0})
+    sensed, true = [], []
+    inputs = {}
+    for k in range(121):
+        out = m.step(k * 5_000_000, inputs)
+        sensed += [s["fluid_pressure"] for s in out.get(topics.CHAMBER_PRESSURE, [])]
+        true.append(out[topics.MOTOR_STATE][0]["chamber_pressure_pa"])
+        inputs = {topics.FEED_STATE: [{"oxidiser_mass_flow_kg_s": 1.6}],
+                  topics.IGNITER_CMD: [{"fire": True}] if k == 0 else []}
+    assert true[-1] > 20e5
+    assert 101325.0 < sensed[-1] < true[-1]
+
+
+def test_thruster_bank_commands(n2o_table):
+    m = _motor(n2o_table, acs={"count": 2})
+    m.step(0, {})
+    out = m.step(5_000_000, {topics.THRUSTER_CMD: [{"on": [True, False]}]})
+    ts = out[topics.THRUSTER_STATE][0]
+    assert ts["on"] == [True, False]
+    # USU thruster (eps 9.44) at sea level: over-expanded, 18.6 N instead of 29.9 N at 15.5 kPa
+    assert 15.0 < ts["thrust_n"][0] < 25.0 and ts["thrust_n"][1] == 0.0
+    with pytest.raises(ParameterError):
+        m.step(10_000_000, {topics.THRUSTER_CMD: [{"on": [True]}]})
+
+
+def test_thrust_curve_mode(tmp_path):
+    eng = tmp_path / "m.eng"
+    eng.write_text("T 75 500 0 1.5 3.0 X\n0.5 1000.0\n1.0 0.0\n")
+    m = Motor(build(MotorParams, {"mode": "thrust_curve", "thrust_curve": {"file": str(eng)},
+                                  "ignition": {"ignition_delay_s": 0.0}}))
+    states = static_fire(m, lambda t: 0.0, 2.0, 0.005)
+    assert states[-1]["total_impulse_ns"] == pytest.approx(500.0, rel=1e-9)
+    assert states[-1]["propellant_mass_kg"] == pytest.approx(0.0, abs=1e-9)
+    assert max(s["thrust_n"] for s in states) == pytest.approx(1000.0, rel=0.02)
+
+
+def test_bad_parameters():
+    with pytest.raises(ParameterError) as err:
+        build(MotorParams, {**PHOENIX, "grain": {**PHOENIX["grain"], "port_diameter_m": 0.2}})
+    assert err.value.param.startswith("grain") and "fit" in str(err.value)
+    with pytest.raises(ParameterError):
+        build(MotorParams, {"nozzle": PHOENIX["nozzle"]})           # no grain
+    with pytest.raises(ParameterError):
+        build(MotorParams, {**PHOENIX, "thermo": {"propellant": "unobtainium"}})
+
+
+def test_user_table_motor_vt_like():
+    """A motor on the VT c*/k table (no CEA) reaches Pc = m_dot eta c*(O/F) / A_t."""
+    from .test_thermochem import VT_CSTAR, VT_K, VT_OF
+    params = build(MotorParams, {
+        "grain": {"length_m": 30.2371738789983, "outer_diameter_m": 3.81,
+                  "port_diameter_m": 2 * 0.363557686863076, "density_kg_m3": 913.436110336788,
+                  "regression_a": 3.045015375e-05, "regression_n": 0.680825577,
+                  "port_count": 7, "port_ring_diameter_m": 2.54, "central_port": True},
+        "nozzle": {"throat_diameter_m": math.sqrt(4 * 1.64750631789099 / math.pi),
+                   "expansion_ratio": 12.7187487741184 / 1.64750631789099, "cf_model": "ideal"},
+        "chamber": {"combustion_efficiency": 0.95},
+        "thermo": {"source": "table", "table_of_ratio": list(VT_OF),
+                   "table_c_star_m_s": list(VT_CSTAR), "table_gamma": list(VT_K)},
+        "max_substep_s": 0.01, "step_s": 0.1})
+    m = Motor(params)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        s = static_fire(m, lambda t: 3096.55536595829, 5.0, 0.1)[-1]
+    g = m.params.grain
+    r = grain_model.regression_rate_m_s(g, s["port_diameter_m"] / 2, 3096.55536595829)
+    assert s["regression_rate_m_s"] == pytest.approx(r, rel=1e-3)
+    assert 1.7 < s["of_ratio"] < 2.3                       # designed for O/F 2.0 at start
+    at = 1.64750631789099
+    mdot = 3096.55536595829 + s["fuel_mass_flow_kg_s"]
+    assert s["chamber_pressure_pa"] == pytest.approx(mdot * s["c_star_m_s"] / at, rel=5e-3)
+
+
+def test_messages_match_their_msg_files(n2o_table):
+    """Every published dict has exactly the fields of its .msg (canonical() would pad)."""
+    from hybrid_sitl.messages import field_names
+    m = _motor(n2o_table, acs={"count": 1})
+    out = m.step(0, {})
+    for topic, typename in ((topics.MOTOR_STATE, "hybrid_msgs/msg/MotorState"),
+                            (topics.THRUSTER_STATE, "hybrid_msgs/msg/ThrusterState")):
+        assert set(out[topic][0]) == set(field_names(typename))
+    assert set(field_names("hybrid_msgs/msg/ThrusterCommand")) == {"header", "on"}
