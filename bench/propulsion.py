@@ -3,8 +3,9 @@
 - Table build: each propellant pair, equilibrium, default grid (O/F 0.5-15 step 0.25 x Pc
   0.05-100 bar, 15 levels), into a temporary cache directory (cold), then the cached load.
 - Motor step: Phoenix-1A grain and nozzle, constant 1.6 kg/s oxidiser flow, 5 ms bus step,
-  default 1 ms substep; also the cost of a 10 s static fire at 200 Hz (the batch-engine budget
-  is well under a second per 10 s burn), and of an idle (unlit) step and a thrust-curve step.
+  default error-controlled substeps (max 5 ms, tolerance 2e-4); also the cost of a 10 s
+  static fire at 200 Hz (the batch-engine budget is well under a second per 10 s burn) and
+  of an idle (unlit) step.
 
 Run: ``PYTHONPATH=nodes python bench/propulsion.py``
 """
@@ -65,7 +66,7 @@ def bench_motor(table: thermochem.CeaTable) -> None:
     for k in range(2000):
         idle.step(round(k * STEP_S * 1e9), {})
     idle_us = (time.perf_counter() - t0) / 2000 * 1e6
-    print(f"motor step, {STEP_S * 1e3:g} ms bus, 1 ms substep")
+    print(f"motor step, {STEP_S * 1e3:g} ms bus, default error-controlled substeps")
     print(f"  burning   {burn / (n_steps + 1) * 1e6:8.1f} us/step")
     print(f"  idle      {idle_us:8.1f} us/step")
     print(f"  10 s static fire at 200 Hz: {burn:.3f} s")

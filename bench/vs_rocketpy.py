@@ -4,8 +4,11 @@ Both fly the same vehicle: dry mass, CG and inertia, a 4-fin ogive rocket, the s
 tables (linear interpolation, end values held), the same thrust curve with the propellant
 mass falling as impulse / exhaust velocity (RocketPy's GenericMotor rule) as a solid
 cylinder, a 5 m rail at 85 deg, no wind, constant gravity 9.80665 m/s^2, the standard
-atmosphere, and RocketPy's Earth rotation (Coriolis) switched off as ours has none. Ours is driven in-process (the ``vehicle`` component alone, with a prescribed
-``/motor/state`` stream), so the comparison isolates the vehicle dynamics.
+atmosphere, and RocketPy's Earth rotation (Coriolis) switched off as ours has none. Ours
+is driven in-process (the ``vehicle`` component alone, with a prescribed ``/motor/state``
+stream, built before the clock starts), so the comparison isolates the vehicle dynamics.
+Timing is best of three; RocketPy's includes building its Functions, ours building the
+component.
 
 Run: ``PYTHONPATH=nodes python bench/vs_rocketpy.py`` prints apogee, apogee time, maximum
 speed, both wall times and their ratio. ``tests/validation/test_rocketpy_crosscheck.py``

@@ -24,7 +24,10 @@
 #   geometry; the burnable web, N L pi ((R0 + db0)^2 - R0^2) rho = 164.4 t, is the same in
 #   both). So our lift-off mass is 611.3 t against the paper's 576.7 t.
 # - The oxidiser is fed by the feed node's "constant_mass_flow" method; its tank is an N2O
-#   tank model holding the LOX load (only the mass bookkeeping matters in 1-DOF).
+#   tank model holding the LOX load (only the mass bookkeeping matters in 1-DOF). It is
+#   filled cold (190 K: liquid 1215 kg/m^3, close to LOX's 1141, vapour 4 kg/m^3) so that
+#   almost nothing evaporates into the growing ullage (at 293 K 29 t of the load would
+#   end up as vapour and the liquid phase would end 10 s early).
 # - The flight computer runs an automatic countdown (igniter at 3 s, valve 0.3 s later);
 #   the paper's t = 0 is our valve opening (reported times are shifted by it).
 /**:
@@ -87,11 +90,11 @@ vehicle:
 oxidiser_feed:
   ros__parameters:
     method: constant_mass_flow
-    mode: ideal
+    mode: real
     tank:
-      volume_m3: 520.0
+      volume_m3: 307.0
       n2o_mass_kg: 371590.0
-      temperature_k: 293.15
+      temperature_k: 190.0
     tank_length_m: 12.0
     flow:
       mass_flow_kg_s: 3096.55536595829

@@ -196,20 +196,22 @@ def _print_summary(summary: dict[str, Any]) -> None:
 
 def cmd_bag(args: argparse.Namespace) -> int:
     """``hybrid-sitl bag info|verify|recover``."""
-    from hybrid_sitl.io import bags
+    from hybrid_sitl import io
 
     if not args.path.exists():
         raise ScenarioError(f"{args.path}: no such bag")
-    if args.action == "info":
-        print(bags.format_info(bags.bag_info(args.path)))
+    try:
+        if args.action == "info":
+            print(io.format_info(io.bag_info(args.path)))
+            return 0
+        if args.action == "verify":
+            report = io.verify(args.path)
+            print(report)
+            return 0 if report.ok else 1
+        print(io.format_recover_report(io.recover(args.path)))
         return 0
-    if args.action == "verify":
-        report = bags.verify(args.path)
-        print(report)
-        return 0 if report.ok else 1
-    from hybrid_sitl.io.bags import recover
-    print(recover(args.path))
-    return 0
+    except io.BagError as exc:
+        raise ScenarioError(str(exc)) from None
 
 
 def cmd_validate(args: argparse.Namespace) -> int:

@@ -12,6 +12,7 @@ a default is required. ``ParameterError`` from ``__post_init__`` gets the full d
 from __future__ import annotations
 
 import dataclasses
+import re
 import types
 import typing
 from collections.abc import Mapping
@@ -23,6 +24,20 @@ import yaml
 from hybrid_sitl.models.errors import ParameterError
 
 ALL_NODES = "/**"
+
+
+class _Loader(yaml.SafeLoader):
+    """YAML 1.2 floats: ``6.5e6`` is a number, as ROS's own parameter parser reads it."""
+
+
+_Loader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(r"""^(?:[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+]?[0-9]+)?
+                |[-+]?(?:[0-9][0-9_]*)(?:[eE][-+]?[0-9]+)
+                |\.[0-9_]+(?:[eE][-+][0-9]+)?
+                |[-+]?\.(?:inf|Inf|INF)
+                |\.(?:nan|NaN|NAN))$""", re.X),
+    list("-+0123456789."))
 # Keys every node accepts from the ROS side and that are not physics parameters.
 ROS_KEYS = frozenset({"use_sim_time", "step_s", "seed", "qos_overrides", "component_class",
                       "lockstep_graph"})
@@ -39,7 +54,7 @@ def load_yaml(path: Path) -> dict[str, Any]:
     except OSError as exc:
         raise ScenarioError(f"{path}: cannot read scenario file ({exc.strerror})") from None
     try:
-        data = yaml.safe_load(text)
+        data = yaml.load(text, Loader=_Loader)  # noqa: S506 - a SafeLoader subclass
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f" at line {mark.line + 1}" if mark is not None else ""

@@ -113,3 +113,18 @@ def test_phoenix_run_stays_inside_the_default_table(default_tables):
                       topics.IGNITER_CMD: [{"fire": True}] if k == 0 else []}
     state = out[topics.MOTOR_STATE][0]
     assert state["burning"] and state["chamber_pressure_pa"] < 3e5
+
+
+def test_frozen_nozzle_flow_delivers_less():
+    """Frozen (composition fixed at the chamber) vs equilibrium nozzle flow, N2O/paraffin
+    O/F 7, 30 bar, eps 5.99: same chamber temperature, a higher k (frozen cp/cv), and less
+    exhaust velocity (no recombination in the nozzle). Ours: k 1.155 -> 1.245, c* 1581.1 ->
+    1538.8 m/s (-2.7 %), ve = CF c* 2415.6 -> 2338.2 m/s (-3.2 %); asserted: 1-6 % lower."""
+    pair = propellants.pair("n2o_paraffin")
+    eq = thermochem.cea_point(pair, 7.0, 30e5, 5.99, "equilibrium")
+    fr = thermochem.cea_point(pair, 7.0, 30e5, 5.99, "frozen")
+    assert fr.temperature_k == pytest.approx(eq.temperature_k, rel=1e-6)
+    ve_eq, ve_fr = eq.cf_optimum * eq.c_star_m_s, fr.cf_optimum * fr.c_star_m_s
+    assert 0.94 * ve_eq < ve_fr < 0.99 * ve_eq
+    assert 0.94 * eq.c_star_m_s < fr.c_star_m_s < 0.99 * eq.c_star_m_s
+    assert fr.gamma > eq.gamma + 0.05

@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import importlib.util
 import math
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -39,6 +40,7 @@ _BENCH = Path(__file__).resolve().parents[2] / "bench" / "vs_rocketpy.py"
 def _bench():
     spec = importlib.util.spec_from_file_location("vs_rocketpy", _BENCH)
     mod = importlib.util.module_from_spec(spec)
+    sys.modules["vs_rocketpy"] = mod   # dataclasses look their module up
     assert spec.loader is not None
     spec.loader.exec_module(mod)
     return mod

@@ -46,6 +46,9 @@ from hybrid_sitl.models import thrust_curve as curve_model
 from hybrid_sitl.models.errors import ParameterError, require, require_positive
 from hybrid_sitl.timebase import ns_to_s
 
+__all__ = ["Motor", "MotorParams", "ThermoParams", "ThrustCurveParams", "AcsBankParams",
+           "build_table"]
+
 SEA_LEVEL_PA = 101325.0
 
 
@@ -73,6 +76,12 @@ class ThermoParams:
         else:
             require(len(self.table_of_ratio) >= 4, "table_of_ratio", self.table_of_ratio,
                     "needs at least 4 points with source 'table'")
+            try:
+                thermochem.CstarGammaTable(self.table_of_ratio, self.table_c_star_m_s,
+                                           self.table_gamma, self.table_molar_mass_kg_mol)
+            except ParameterError as exc:
+                name = exc.param if exc.param.startswith("table_") else f"table_{exc.param}"
+                raise ParameterError(name, exc.value, exc.allowed) from None
 
     def grid(self) -> thermochem.GridSpec:
         return thermochem.GridSpec(self.of_min, self.of_max, self.of_points, self.pc_min_pa,

@@ -59,6 +59,8 @@ from hybrid_sitl.models.atmosphere import (
     AtmosphereParams,
     AtmosphereState,
     atmosphere,
+    layered_atmosphere,
+    table_for,
 )
 from hybrid_sitl.models.barrowman import barrowman_components
 from hybrid_sitl.models.errors import ModelWarning, ParameterError, require, require_range
@@ -252,6 +254,52 @@ class _FastAero:
         return fx, fy, fz, mx, -arm * fz - damping * wy, arm * fy - damping * wz
 
 
+class _FastAir:
+    """``atmosphere.atmosphere`` in floats for the integrator's hot path.
+
+    The layer bases (temperature, pressure) come from the reference model itself, evaluated
+    once at each base; inside a layer the same laws apply (models/atmosphere.py docstring:
+    gradient ``p = p_b (T / T_b)^(-g0 / (a R))``, isothermal ``p = p_b exp(-g0 dh / (R T_b))``
+    in geopotential altitude). Above the model's top: vacuum. Tested equal to the
+    reference to 1e-12 relative (tests/unit/vehicle/test_vehicle_component.py).
+    """
+
+    def __init__(self, params: AtmosphereParams) -> None:
+        tab = table_for(params)
+        self.r_earth = tab.earth_radius_m
+        self.gas = tab.gas_constant_j_kg_k
+        self.g_over_r = tab.g0_m_s2 / tab.gas_constant_j_kg_k
+        self.gamma_r = tab.gamma * tab.gas_constant_j_kg_k
+        self.bases = list(tab.base_geopotential_m)
+        self.lapse = list(tab.lapse_k_per_m)
+        self.site = params.launch_altitude_m
+        self.offset = params.temperature_offset_k
+        self.t_base, self.p_base = [], []
+        for h in self.bases:
+            z = self.r_earth * h / (self.r_earth - h)
+            st = layered_atmosphere(tab, min(z, MAX_ALTITUDE_M), self.offset)
+            self.t_base.append(st.temperature_k)
+            self.p_base.append(st.pressure_pa)
+        self.top = atmosphere(params, MAX_ALTITUDE_M - params.launch_altitude_m)
+
+    def at(self, height_m: float) -> tuple[float, float, float]:
+        """(density, speed of sound, pressure) at a height above the launch site."""
+        z = self.site + height_m
+        if z > MAX_ALTITUDE_M:
+            return 0.0, self.top.speed_of_sound_m_s, 0.0
+        h = self.r_earth * z / (self.r_earth + z)
+        i = max(bisect.bisect_right(self.bases, h) - 1, 0)
+        dh = h - self.bases[i]
+        lapse = self.lapse[i]
+        tb = self.t_base[i]
+        if lapse == 0.0:
+            t, p = tb, self.p_base[i] * math.exp(-self.g_over_r * dh / tb)
+        else:
+            t = tb + lapse * dh
+            p = self.p_base[i] * (t / tb) ** (-self.g_over_r / lapse)
+        return p / (self.gas * t), math.sqrt(self.gamma_r * t), p
+
+
 def _fields(msg: dict[str, Any] | None, *names: str, default: float = 0.0) -> float:
     """The first of ``names`` present in ``msg`` (field names agreed with feed/motor)."""
     if msg:
@@ -305,6 +353,7 @@ class Vehicle(Component):
                                   lay.position_z_m], float).T.reshape(lay.count, 3)
         self.held = _Held()
         self._aero = _FastAero(p.aero) if p.aero is not None else None
+        self._fast_air = _FastAir(p.atmosphere)
         if self._aero is not None and p.mode == "6dof":
             self._warn_if_unstable()
         self._calm = p.wind.gust_intensity_m_s == 0.0 and not any(p.wind.speed_m_s)
@@ -475,7 +524,7 @@ class Vehicle(Component):
         h = self.held
         m = h.body.mass_kg
         z = self._height(s)
-        air = self._air(z)
+        rho, sound, _ = self._fast_air.at(z)
         g = gravity_m_s2(p.gravity, p.atmosphere.launch_altitude_m + z)
         r00, r01, r02, r10, r11, r12, r20, r21, r22 = _rot(self._attitude(s))
         vx, vy, vz = self._velocity_enu(s).tolist()
@@ -490,8 +539,7 @@ class Vehicle(Component):
             bz = r02 * vx + r12 * vy + r22 * vz
             ox, oy, oz = self._omega(s).tolist()
             ax, ay, az, amx, amy, amz = self._aero.loads(
-                bx, by, bz, ox, oy, oz, air.density_kg_m3, air.speed_of_sound_m_s,
-                h.mass.cg_from_nose_m, h.thrust_n > 0.0)
+                bx, by, bz, ox, oy, oz, rho, sound, h.mass.cg_from_nose_m, h.thrust_n > 0.0)
             fx, fy, fz = fx + ax, fy + ay, fz + az
             if p.mode != "1dof":
                 mx, my, mz = mx + amx, my + amy, mz + amz
@@ -500,7 +548,7 @@ class Vehicle(Component):
         ez = r20 * fx + r21 * fy + r22 * fz - m * g
         cds = self._chute_area_m2(t_s)
         if cds > 0.0:
-            k = 0.5 * air.density_kg_m3 * cds * math.sqrt(vx * vx + vy * vy + vz * vz)
+            k = 0.5 * rho * cds * math.sqrt(vx * vx + vy * vy + vz * vz)
             ex, ey, ez = ex - k * vx, ey - k * vy, ez - k * vz
         return np.array([ex, ey, ez]), np.array([mx, my, mz])
 

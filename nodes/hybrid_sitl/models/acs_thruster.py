@@ -37,6 +37,9 @@ import numpy as np
 from hybrid_sitl.models.errors import require, require_non_negative, require_positive
 from hybrid_sitl.models.nozzle import mach_from_area_ratio, pressure_ratio
 
+__all__ = ["ThrusterParams", "ThrusterState", "ThrusterOutput", "decay_factor", "command",
+           "chamber_pressure_pa", "output"]
+
 G0_M_S2 = 9.80665
 
 

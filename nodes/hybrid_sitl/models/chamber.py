@@ -28,6 +28,9 @@ from hybrid_sitl.models import nozzle as nozzle_model
 from hybrid_sitl.models.errors import require, require_non_negative
 from hybrid_sitl.models.thermochem import ThermoProps, ThermoTable, vandenkerckhove
 
+__all__ = ["ChamberParams", "ChamberState", "ChamberOutputs", "volume_m3", "pressure_rate_pa_s",
+           "chamber_of_ratio", "substep", "ignition_state"]
+
 
 @dataclass(frozen=True, slots=True)
 class ChamberParams:

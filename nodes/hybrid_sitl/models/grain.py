@@ -33,6 +33,10 @@ from hybrid_sitl.models.errors import (
     require_positive,
 )
 
+__all__ = ["GrainParams", "MAX_PORTS", "initial_web_m", "burnout_port_radius_m", "fuel_mass_kg",
+           "port_area_m2", "burning_area_m2", "port_volume_m3", "regression_rate_m_s",
+           "fuel_mass_flow_kg_s"]
+
 MAX_PORTS = 10
 FluxKind = Literal["oxidiser", "total"]
 

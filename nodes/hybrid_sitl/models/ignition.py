@@ -15,6 +15,8 @@ from dataclasses import dataclass, replace
 
 from hybrid_sitl.models.errors import require_non_negative, require_positive
 
+__all__ = ["IgnitionParams", "IgnitionState", "command", "advance", "time_to_ignition_s"]
+
 
 @dataclass(frozen=True, slots=True)
 class IgnitionParams:

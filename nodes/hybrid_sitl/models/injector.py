@@ -12,7 +12,9 @@ Liquid flow, three models (REFERENCES.md, "Nitrous oxide"):
   (pure SPI) when the vapour pressure P_v is at or below the chamber pressure.
 
 The feed-line loss is HRPC's constant pressure drop P_loss between tank and injector
-(upstream pressure P_1 = P_T - P_loss). No backflow: zero flow whenever P_1 <= P_c.
+(upstream pressure P_1 = P_T - P_loss). No backflow: zero flow whenever P_1 <= P_c. With a
+constant loss the tank cannot drain below P_c + P_loss (HRPC's model; a flow-dependent line
+resistance would let it vent further): that is the feed's EMPTY state.
 HEM/Dyer use the CoolProp saturation table (``n2o_properties``) whatever the tank model.
 
 Gas flow (vapour phase): isentropic ideal-gas orifice flow of the ullage mixture, choked

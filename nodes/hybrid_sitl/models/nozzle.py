@@ -33,6 +33,11 @@ from scipy.optimize import brentq
 from hybrid_sitl.models.errors import require, require_positive
 from hybrid_sitl.models.thermochem import vandenkerckhove
 
+__all__ = ["NozzleParams", "NozzleResult", "REGIME_NO_FLOW", "REGIME_SUBSONIC",
+           "REGIME_SHOCK_IN_NOZZLE", "REGIME_SUPERSONIC", "area_ratio", "pressure_ratio",
+           "mach_from_pressure_ratio", "mach_from_area_ratio", "critical_pressure_ratios",
+           "ideal_momentum_cf", "evaluate"]
+
 REGIME_NO_FLOW = 0
 REGIME_SUBSONIC = 1
 REGIME_SHOCK_IN_NOZZLE = 2

@@ -19,6 +19,9 @@ from dataclasses import dataclass
 
 from hybrid_sitl.models.errors import ParameterError, require, require_positive
 
+__all__ = ["Ingredient", "PropellantPair", "PAIRS", "pair", "HTPB", "ABS",
+           "LIQUID_N2O_ENTHALPY_SHIFT_J_KG"]
+
 # Standard atomic weights [g/mol] of the elements the cards use.
 ATOMIC_WEIGHT_G_MOL = {"C": 12.011, "H": 1.008, "O": 15.999, "N": 14.007}
 LIQUID_N2O_ENTHALPY_SHIFT_J_KG = -254.2e3

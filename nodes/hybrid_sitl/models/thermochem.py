@@ -32,6 +32,9 @@ from scipy.interpolate import CubicSpline
 from hybrid_sitl.models.errors import ModelWarning, ParameterError, require
 from hybrid_sitl.models.propellants import PropellantPair
 
+__all__ = ["ThermoProps", "ThermoTable", "GridSpec", "CeaTable", "CstarGammaTable",
+           "build_cea_table", "cea_point", "cache_dir", "table_key", "vandenkerckhove", "FIELDS"]
+
 NozzleFlow = Literal["equilibrium", "frozen"]
 R_UNIVERSAL_J_MOL_K = 8.314462618
 BAR_PA = 1.0e5

@@ -17,6 +17,8 @@ import numpy as np
 
 from hybrid_sitl.models.errors import ParameterError, require
 
+__all__ = ["ThrustCurve", "load"]
+
 
 @dataclass(frozen=True, slots=True)
 class ThrustCurve:

@@ -48,6 +48,22 @@ ACK_TIMEOUT_S = 5.0             # longest wait for readers to acknowledge a spor
 StepFn = Callable[[int, int, dict[str, list[dict[str, Any]]]], dict[str, list[dict[str, Any]]]]
 
 
+def adopt_time_source(node: Node) -> Callable[[Any], None]:
+    """Drive the node's ROS clock from our own /clock subscription.
+
+    With ``use_sim_time`` rclpy's TimeSource subscribes to /clock a second time (best
+    effort); in lockstep that doubles the per-tick traffic for nothing. We remove that
+    subscription and feed the TimeSource from the lockstep's RELIABLE one, so
+    ``node.get_clock()`` still follows sim time exactly as with rclpy's own.
+    """
+    source = getattr(node, "_time_source", None)
+    if source is None or getattr(source, "_clock_sub", None) is None:
+        return lambda msg: None
+    node.destroy_subscription(source._clock_sub)
+    source._clock_sub = None
+    return source.clock_callback
+
+
 def load_graph(path: str) -> dict[str, Any]:
     """The run's graph file written by the launcher ({} when run by hand)."""
     return json.loads(Path(path).read_text()) if path else {}
@@ -84,6 +100,7 @@ class Lockstep:
             for t in subscribes}
         self.done_pub = node.create_publisher(message_class(topics.topic(topics.STEP_DONE).type),
                                               topics.STEP_DONE, qos.CONTROL)
+        self._set_ros_time = adopt_time_source(node)
         # Created last: see the module docstring.
         self.clock_sub = node.create_subscription(
             message_class("rosgraph_msgs/msg/Clock"), topics.CLOCK_TOPIC, self._on_clock,
@@ -109,6 +126,7 @@ class Lockstep:
         self.buffers[topic].append((t_ns, msg))
 
     def _on_clock(self, msg: Any) -> None:
+        self._set_ros_time(msg)
         t_ns = clock_ns(msg)
         step = t_ns // self.step_ns
         if step > self.last_step:

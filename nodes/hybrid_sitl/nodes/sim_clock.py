@@ -29,7 +29,7 @@ from hybrid_sitl import topics
 from hybrid_sitl.engine.conductor import Conductor, RunParams, SimClockParams
 from hybrid_sitl.nodes import qos
 from hybrid_sitl.nodes.convert import message_class
-from hybrid_sitl.nodes.lockstep import READY_STEP, load_graph, stamp_ns
+from hybrid_sitl.nodes.lockstep import READY_STEP, adopt_time_source, load_graph, stamp_ns
 from hybrid_sitl.nodes.runtime import node_parameters, run
 from hybrid_sitl.params import build
 from hybrid_sitl.timebase import NS_PER_S, ns_to_s
@@ -58,6 +58,7 @@ class SimClock(Node):
         self.events: list[tuple[int, str]] = []
         self.clock_cls = message_class("rosgraph_msgs/msg/Clock")
         self.clock_pub = self.create_publisher(self.clock_cls, topics.CLOCK_TOPIC, qos.CLOCK)
+        self._set_ros_time = adopt_time_source(self)   # our own clock: no /clock round trip
         self.create_subscription(message_class("hybrid_msgs/msg/StepDone"), topics.STEP_DONE,
                                  self._on_done, qos.CONTROL)
         for name in (topics.FC_EVENTS, topics.SIM_EVENTS):
@@ -97,6 +98,7 @@ class SimClock(Node):
         msg.clock.sec, msg.clock.nanosec = divmod(self.conductor.time_ns(step), NS_PER_S)
         self.step = step
         self.clock_pub.publish(msg)
+        self._set_ros_time(msg)
 
 
 def spin(node: SimClock, executor: SingleThreadedExecutor) -> None:

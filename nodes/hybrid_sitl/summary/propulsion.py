@@ -28,6 +28,8 @@ from hybrid_sitl import topics
 from hybrid_sitl.engine.record import Record
 from hybrid_sitl.timebase import ns_to_s
 
+__all__ = ["summarize"]
+
 BURN_THRESHOLD = 0.05
 
 

@@ -130,3 +130,23 @@ def test_phase_of_a_vapour_only_load() -> None:
         assert pr.phase is Phase.VAPOUR
         assert pr.vapour_mass_kg == pytest.approx(0.5, rel=1e-9)
         assert pr.liquid_mass_kg == 0.0
+
+
+@pytest.mark.parametrize("m_kg,e_j_kg", [(20.0, 250e3), (10.0, 300e3), (3.0, 330e3),
+                                         (2.0, 390e3), (1.0, 410e3)])
+def test_real_state_solve_matches_a_coolprop_flash(m_kg: float, e_j_kg: float) -> None:
+    """Without helium or wall the real tank is N2O at (rho = m/V, u = U/m): its temperature,
+    pressure and quality must equal CoolProp's own (rho, u) flash, two-phase and superheated
+    (T within 0.01 K, P within 0.1 %, liquid mass within 0.5 % of the load)."""
+    cp = pytest.importorskip("CoolProp.CoolProp")
+    p = TankParams(0.043, m_kg, 0.0, 290.0, 0.0)
+    s = tr.RealTankState(m_kg, 0.0, m_kg * e_j_kg, temperature_hint_k=280.0)
+    pr = tr.properties(s, p)
+    rho = m_kg / 0.043
+    t_ref = cp.PropsSI("T", "Dmass", rho, "Umass", e_j_kg, "NitrousOxide")
+    p_ref = cp.PropsSI("P", "Dmass", rho, "Umass", e_j_kg, "NitrousOxide")
+    q_ref = cp.PropsSI("Q", "Dmass", rho, "Umass", e_j_kg, "NitrousOxide")
+    assert pr.temperature_k == pytest.approx(t_ref, abs=0.01)
+    assert pr.pressure_pa == pytest.approx(p_ref, rel=1e-3)
+    liquid_ref = (1.0 - q_ref) * m_kg if 0.0 <= q_ref <= 1.0 else 0.0
+    assert pr.liquid_mass_kg == pytest.approx(liquid_ref, abs=0.005 * m_kg)

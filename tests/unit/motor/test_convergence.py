@@ -11,7 +11,6 @@ import itertools
 from functools import lru_cache
 
 import pytest
-
 from hybrid_sitl.components.motor import Motor, MotorParams
 from hybrid_sitl.params import build
 

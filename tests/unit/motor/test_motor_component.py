@@ -203,3 +203,27 @@ def test_messages_match_their_msg_files(n2o_table):
                             (topics.THRUSTER_STATE, "hybrid_msgs/msg/ThrusterState")):
         assert set(out[topic][0]) == set(field_names(typename))
     assert set(field_names("hybrid_msgs/msg/ThrusterCommand")) == {"header", "on"}
+
+
+def test_user_table_errors_name_the_parameter():
+    base = {**PHOENIX, "thermo": {"source": "table", "table_of_ratio": [1, 2, 3, 4],
+                                  "table_c_star_m_s": [1500, 1600, 1700],
+                                  "table_gamma": [1.2, 1.2, 1.2, 1.2]}}
+    with pytest.raises(ParameterError) as err:
+        build(MotorParams, base)
+    assert err.value.param == "thermo.table_c_star_m_s"
+
+
+def test_stiff_chamber_is_stable_with_fixed_large_substeps(n2o_table):
+    """A tiny free volume (time constant ~0.05 ms) with fixed 5 ms substeps: the exponential
+    integrator stays bounded and reaches the same steady Pc as fine adaptive substeps."""
+    stiff = {**PHOENIX, "chamber": {"free_volume_m3": 0.0, "combustion_efficiency": 0.9},
+             "grain": {**PHOENIX["grain"], "length_m": 0.01}}
+    coarse = Motor(build(MotorParams, {**stiff, "substep_tolerance": 0.0,
+                                       "max_substep_s": 0.005}), table=n2o_table)
+    fine = Motor(build(MotorParams, stiff), table=n2o_table)
+    a = static_fire(coarse, lambda t: 1.0, 0.5, 0.005)
+    b = static_fire(fine, lambda t: 1.0, 0.5, 0.005)
+    pa = [s["chamber_pressure_pa"] for s in a]
+    assert all(math.isfinite(p) and 0 < p < 100e5 for p in pa)
+    assert a[-1]["chamber_pressure_pa"] == pytest.approx(b[-1]["chamber_pressure_pa"], rel=1e-3)

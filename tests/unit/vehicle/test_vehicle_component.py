@@ -336,3 +336,17 @@ def test_params_build_from_yaml_mapping() -> None:
     assert env["ambient_pressure_pa"] == pytest.approx(
         atmosphere(AtmosphereParams(launch_altitude_m=1400.0), 0.0).pressure_pa)
     assert out[topics.MASS][0]["mass_kg"] == DRY_KG
+
+
+@pytest.mark.parametrize("model", ["us76", "anderson_vt"])
+def test_fast_air_equals_the_atmosphere_model(model: str) -> None:
+    from hybrid_sitl.components.vehicle import _FastAir
+
+    ap = AtmosphereParams(model=model, launch_altitude_m=1400.0, temperature_offset_k=5.0)
+    fast = _FastAir(ap)
+    for z in np.concatenate([np.linspace(-1000.0, 120_000.0, 301), [9600.0, 10_000.0]]):
+        ref = atmosphere(ap, float(z))
+        rho, sound, p = fast.at(float(z))
+        assert (rho, sound, p) == pytest.approx(
+            (ref.density_kg_m3, ref.speed_of_sound_m_s, ref.pressure_pa), rel=1e-12)
+    assert fast.at(2.0e6) == (0.0, fast.top.speed_of_sound_m_s, 0.0)   # vacuum above
