@@ -116,6 +116,9 @@ def _coerce(tp: Any, value: Any, name: str) -> Any:
     if origin in (typing.Union, types.UnionType):
         if value is None and type(None) in args:
             return None
+        real = [a for a in args if a is not type(None)]
+        if len(real) == 1:   # Optional[X]: errors inside X keep their full dotted name
+            return _coerce(real[0], value, name)
         errors = []
         for arg in args:
             if arg is type(None):

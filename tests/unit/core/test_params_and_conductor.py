@@ -1,0 +1,92 @@
+"""The parameter mapping, the conductor's end conditions, canonical messages, the graph plan."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Literal
+
+import pytest
+
+from hybrid_sitl import topics
+from hybrid_sitl.engine.conductor import Conductor, RunParams, SimClockParams
+from hybrid_sitl.engine.graph_plan import plan
+from hybrid_sitl.messages import canonical
+from hybrid_sitl.models.errors import ParameterError, require_positive
+from hybrid_sitl.params import build, unflatten
+
+
+@dataclass(frozen=True, slots=True)
+class Inner:
+    length_m: float = 1.0
+
+    def __post_init__(self) -> None:
+        require_positive("length_m", self.length_m)
+
+
+@dataclass(frozen=True, slots=True)
+class Outer:
+    mode: Literal["a", "b"] = "a"
+    inner: Inner = field(default_factory=Inner)
+    maybe: Inner | None = None
+    table: tuple[float, ...] = (1.0, 2.0)
+    count: int = 3
+
+
+def test_build_nested_and_types() -> None:
+    out = build(Outer, {"mode": "b", "inner": {"length_m": 2}, "table": [1, 2.5], "count": 4})
+    assert out == Outer("b", Inner(2.0), None, (1.0, 2.5), 4)
+    assert isinstance(out.inner.length_m, float)
+
+
+@pytest.mark.parametrize("mapping, text", [
+    ({"mode": "c"}, "mode = 'c': must be one of 'a', 'b'"),
+    ({"inner": {"length_m": -1}}, "inner.length_m = -1.0: must be > 0"),
+    ({"maybe": {"length_m": 0}}, "maybe.length_m = 0.0: must be > 0"),
+    ({"inner": {"width_m": 1}}, "inner.width_m = 1: unknown parameter (known: length_m)"),
+    ({"table": 3}, "table = 3: must be a list"),
+    ({"table": [1, "x"]}, "table[1] = 'x': must be a number"),
+    ({"count": 2.5}, "count = 2.5: must be an integer"),
+    ({"count": True}, "count = True: must be an integer"),
+])
+def test_build_errors_name_the_parameter(mapping: dict, text: str) -> None:
+    with pytest.raises(ParameterError) as err:
+        build(Outer, mapping)
+    assert str(err.value) == text
+
+
+def test_unflatten_dotted_ros_names() -> None:
+    assert unflatten({"a.b.c": 1, "a.d": 2, "e": 3}) == {"a": {"b": {"c": 1}, "d": 2}, "e": 3}
+
+
+def test_conductor_ends_at_t_end_and_on_events() -> None:
+    run = RunParams(step_s=0.01)
+    c = Conductor(run, SimClockParams(t_end_s=1.0))
+    assert c.time_ns(7) == 70_000_000
+    assert not c.is_last(99) and c.is_last(100)
+    c = Conductor(run, SimClockParams(t_end_s=1.0, end_on_events=("LANDED",), end_delay_s=0.05))
+    c.observe_events(10, ["APOGEE"])
+    assert not c.is_last(14)
+    c.observe_events(10, ["LANDED"])
+    assert not c.is_last(14) and c.is_last(15) and c.end_reason == "event LANDED"
+
+
+def test_canonical_fills_defaults_and_coerces() -> None:
+    msg = canonical("sensor_msgs/msg/Imu", {"header": {"stamp": 5}, "angular_velocity": {"x": 1}})
+    assert msg["header"] == {"stamp": 5, "frame_id": ""}
+    assert msg["angular_velocity"] == {"x": 1.0, "y": 0.0, "z": 0.0}
+    assert isinstance(msg["angular_velocity"]["x"], float)
+    assert msg["orientation_covariance"] == [0.0] * 9
+    with pytest.raises(KeyError):
+        canonical("hybrid_msgs/msg/ValveCommand", {"positon": 1.0})
+
+
+def test_graph_plan_counts_readers_and_per_step_inputs() -> None:
+    scen = {"toy_plant": {"component_class": "toys:ToyPlant"},
+            "toy_fc": {"component_class": "toys:ToyFc"}}
+    g = plan(scen, ("toy_plant", "toy_fc"))
+    assert g["participants"] == ["toy_plant", "toy_fc", "bag_recorder"]
+    assert g["nodes"]["toy_fc"]["per_step_inputs"] == [topics.ODOM]
+    # odom: toy_fc + recorder; events: sim_clock + recorder
+    assert g["nodes"]["toy_plant"]["subscribers"][topics.ODOM] == 2
+    assert g["nodes"]["toy_fc"]["subscribers"][topics.FC_EVENTS] == 2
+    assert topics.CLOCK_TOPIC in g["topics"] and topics.STEP_DONE in g["topics"]
