@@ -69,8 +69,11 @@ def test_bag_one_message_per_step(tmp_path: Path, graph_env: dict, storage: str)
     step_ns = 5_000_000
     assert clock == [k * step_ns for k in range(len(clock))]
     assert odom == clock
-    baro = [t for t, _ in by_topic(records, topics.BARO)]
-    assert baro == [k * step_ns for k in range(0, len(clock), 3)]
+    baro = by_topic(records, topics.BARO)
+    # Two samples per publishing step, stamped half a step apart; logged at the step.
+    assert [m["header"]["stamp"] for _, m in baro] == [
+        t for k in range(1, len(clock), 3) for t in (k * step_ns - step_ns // 2, k * step_ns)]
+    assert [t for t, _ in baro] == [k * step_ns for k in range(1, len(clock), 3) for _ in "ab"]
     done = by_topic(records, topics.STEP_DONE)
     nodes = {"/toy_plant", "/toy_fc", "/bag_recorder"}
     for k in range(len(clock) - 1):

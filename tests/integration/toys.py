@@ -51,8 +51,14 @@ class ToyPlant(Component):
                                        "child_frame_id": "base_link",
                                        "pose": {"pose": {"position": {"z": self.z}}},
                                        "twist": {"twist": {"linear": {"z": self.v}}}}]}
-        if self.k % self.params.baro_every == 0:
-            out[topics.BARO] = [{"header": header(t_ns), "fluid_pressure": 101325.0 - 12 * self.z,
+        if self.k % self.params.baro_every == 1:
+            # Two samples in one step (half a step apart), as a fast sensor on a slow bus
+            # gives: a consumer must take both before it steps.
+            half = int(dt * 5e8)
+            out[topics.BARO] = [{"header": header(t_ns - half),
+                                 "fluid_pressure": 101325.0 - 12 * (self.z - self.v * dt / 2),
+                                 "variance": 1.0},
+                                {"header": header(t_ns), "fluid_pressure": 101325.0 - 12 * self.z,
                                  "variance": 1.0}]
         self.k += 1
         return out

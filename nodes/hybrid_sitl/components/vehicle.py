@@ -14,8 +14,9 @@ Subscribes
 Publishes (stamped at the step time unless said otherwise)
 - ``/vehicle/odom`` (nav_msgs/Odometry, per step): CG position in ``world`` (ENU, origin =
   the CG's position on the pad), attitude body->world, twist in ``base_link`` (FLU).
-- ``/vehicle/mass`` (hybrid_msgs/MassProperties, per step), ``/vehicle/environment``
-  (hybrid_msgs/Environment, per step).
+- ``/vehicle/mass`` (hybrid_msgs/MassProperties, per step; built from the last feed and
+  motor states, so at step 0, before any arrive, it is the dry vehicle),
+  ``/vehicle/environment`` (hybrid_msgs/Environment, per step).
 - ``/sensors/imu``, ``/sensors/baro``, ``/sensors/gps``: at their own rates, stamped at their
   sample times, sampled inside the integration substeps (truth within one substep).
 - ``/sim/events`` (hybrid_msgs/FlightEvent): ``RAIL_EXIT``, ``BURNOUT``, ``APOGEE``,
@@ -36,7 +37,14 @@ Modes: 6-DOF (quaternion; rail-constrained until the CG has travelled the rail l
 ignored, rail elevation ignored); 3-DOF attitude only (USU thesis: rotation under the ACS
 and any aero moment, translation frozen at the pad).
 Ground contact (CG back at the pad's height after lift-off) ends the flight: the state
-freezes and ``landed`` is set.
+freezes and ``landed`` is set. Above the atmosphere model's top (1000 km) the air is vacuum.
+
+Integration: RK4 (``models.integrator``) in substeps of at most ``substep_s`` over each bus
+step, holding that step's inputs (thrust, ACS forces, mass properties, wind gust sampled
+per stage) constant. 5 ms substeps agree with 1 ms ones to 2e-5 m on a 1.4 km apogee
+(bench/vs_rocketpy.py). The loads in the substeps are evaluated in floats by ``_FastAero``
+and ``_FastAir`` (the models of ``aero.py`` and ``atmosphere.py`` tabulated per Mach / per
+layer once and tested equal to them): numpy on 3-vectors costs more than the arithmetic.
 """
 
 from __future__ import annotations
@@ -167,31 +175,36 @@ class _FastAero:
     """``aero.aero_loads`` evaluated in floats from per-Mach tables built once.
 
     Inside the integrator the aero loads are needed four times per substep; numpy on
-    3-vectors costs more than the arithmetic there. This evaluator tabulates, on a Mach grid
-    that contains every breakpoint of the user tables and Barrowman's Mach limit, the sums
-    over the lifting components of CN_alpha, CN_alpha X and CN_alpha X^2 (X the component's
-    CP) from ``barrowman_components`` / the CN tables, and then applies exactly the force,
-    moment and damping formulas of ``hybrid_sitl.models.aero`` (its module docstring).
+    3-vectors costs more than the arithmetic there. This evaluator tabulates the sums over
+    the lifting components of CN_alpha, CN_alpha X and CN_alpha X^2 (X the component's CP)
+    from ``barrowman_components`` on a 0.005 Mach grid up to Mach 5 (or the tables' top),
+    which also holds every breakpoint of the user tables (with ``cn_source = "table"``
+    CN and CP are interpolated themselves, as aero.py does); above the grid it calls
+    ``barrowman_components`` directly. It then applies the force, moment and damping
+    formulas of ``hybrid_sitl.models.aero`` (its module docstring).
     ``tests/unit/vehicle/test_vehicle_component.py`` checks it against ``aero_loads``
-    (forces, moments, coefficients) to 1e-5 relative (the Mach grid interpolates the
-    Prandtl-Glauert factor of the fins; exact for the user CN tables and for the drag).
+    (forces, moments, coefficients) to 1e-5 relative (the grid interpolates the fins'
+    compressibility factor; exact for the user CN tables and for the drag).
     """
 
     def __init__(self, params: AeroParams) -> None:
         self.p = params
-        top = max(3.0, max(params.mach), max(params.table_mach))
-        grid = set(np.round(np.arange(0.0, top + 0.005, 0.005), 6).tolist())
+        # A fine grid up to Mach 5 (Barrowman's compressibility factor varies sub- and
+        # supersonically) plus every breakpoint of the user tables (linear between them);
+        # above the grid the components are evaluated directly.
+        self.top = max(5.0, max(params.mach), max(params.table_mach))
+        grid = set(np.round(np.arange(0.0, self.top + 1e-9, 0.005), 6).tolist())
         grid.update(params.mach)
         grid.update(params.table_mach)
-        grid.update((0.9, 1.0))
+        grid.add(self.top)
         self.grid = sorted(grid)
         rows = []
+        self.table_mode = params.cn_source == "table"
         for m in self.grid:
-            if params.cn_source == "table":
-                cn, cp = cn_alpha_cp(params, m)
-                comps = [("table", cn, cp)]
-            else:
-                comps = barrowman_components(params, m)
+            if self.table_mode:   # CN and CP each linear in Mach: interpolate them, not products
+                rows.append(cn_alpha_cp(params, m))
+                continue
+            comps = barrowman_components(params, m)
             rows.append((sum(c for _, c, _ in comps), sum(c * x for _, c, x in comps),
                          sum(c * x * x for _, c, x in comps)))
         self.rows = rows
@@ -214,13 +227,24 @@ class _FastAero:
             return tuple(u + f * (w - u) for u, w in zip(a, b, strict=True))
         return a + f * (b - a)
 
+    def _sums(self, mach: float) -> tuple[float, float, float]:
+        """sum CN_alpha, sum CN_alpha X, sum CN_alpha X^2 over the components at ``mach``."""
+        if mach > self.top and not self.table_mode:
+            comps = barrowman_components(self.p, mach)
+            return (sum(c for _, c, _ in comps), sum(c * x for _, c, x in comps),
+                    sum(c * x * x for _, c, x in comps))
+        if self.table_mode:
+            cn, cp = self._interp(self.grid, self.rows, mach)
+            return cn, cn * cp, cn * cp * cp
+        return self._interp(self.grid, self.rows, mach)
+
     def coefficients(self, vx: float, vy: float, vz: float, sound: float, cg: float,
                      motor_on: bool) -> tuple[float, float, float, float, float]:
         """(mach, alpha_total_rad, cd, cp_from_nose_m, static_margin_cal) as aero_loads."""
         speed = math.sqrt(vx * vx + vy * vy + vz * vz)
         mach = speed / sound
         cd = self._interp(self.cd_mach, self.cd_on if motor_on else self.cd_off, mach)
-        c0, c1, _ = self._interp(self.grid, self.rows, mach)
+        c0, c1, _ = self._sums(mach)
         cp = c1 / c0 if c0 != 0.0 else cg
         alpha = math.atan2(math.hypot(vy, vz), vx) if speed >= 1e-6 else 0.0
         return mach, alpha, cd, cp, (cp - cg) / self.d
@@ -234,7 +258,7 @@ class _FastAero:
             return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
         mach = speed / sound
         cd = self._interp(self.cd_mach, self.cd_on if motor_on else self.cd_off, mach)
-        c0, c1, c2 = self._interp(self.grid, self.rows, mach)
+        c0, c1, c2 = self._sums(mach)
         q = 0.5 * rho * speed * speed
         qs = q * self.s_ref
         fx = -qs * cd * vx / speed

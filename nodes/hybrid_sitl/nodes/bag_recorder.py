@@ -2,7 +2,9 @@
 
 A lockstep participant, so the run never outpaces it and no message is lost: at tick k it
 waits for every PER_STEP message stamped t_{k-1}, writes what it holds and reports StepDone.
-Log times are the messages' sim-time stamps (``/clock``: its own value).
+Log time is the sim time of the step that published the message, as rosbag2's receive time
+on a sim clock would be: the header stamp rounded up to the step grid (a sensor sample
+stamped between steps was published at the next step).
 
 Subscribes: every topic of the graph file (serialized, ``raw=True``), ``/clock``.
 Publishes: ``/sim/step_done``.
@@ -66,9 +68,11 @@ class BagRecorder(Node):
     def _write(self, inputs: dict[str, list[bytes]]) -> None:
         from hybrid_sitl.nodes.lockstep import raw_stamp_ns
 
+        step_ns = self.lockstep.step_ns
         for topic, msgs in inputs.items():
             for data in msgs:
-                self.writer.write(topic, raw_stamp_ns(data), bytes(data))
+                log_ns = -(-raw_stamp_ns(data) // step_ns) * step_ns
+                self.writer.write(topic, log_ns, bytes(data))
 
     def close(self) -> None:
         """Drain the final step, write what is left and finalise the bag."""

@@ -17,10 +17,10 @@ before its StepDone, and with a RELIABLE writer it then waits until every matche
 has acknowledged them (``Publisher.wait_for_all_acked``) before sending StepDone. So when
 ``sim_clock`` has all StepDone k, every sporadic message of step k is already in each
 consumer's reader cache, before tick k+1 even exists. The consumer takes all pending
-messages before it acts on a tick: the ``/clock`` subscription is created last, and the
-executor serves the subscriptions that are ready in one wait in creation order, so data
-that was ready with the tick is taken before the tick is handled; the step itself runs
-outside the callbacks, after them. A message that still arrives stamped in a step
+messages before it acts on a tick: the step runs outside the callbacks, and right before it
+every input subscription is drained of everything its reader holds (the executor takes only
+one message per subscription and wait, so two IMU samples in one step would otherwise be
+split across steps). A message that still arrives stamped in a step
 already computed is counted, applied at the next step and reported as a determinism
 violation (``late_messages``), never silently.
 """
@@ -148,7 +148,10 @@ class Lockstep:
             self._announce_ready()
             return False
         step = self.pending_tick
-        if step is None or not self.inputs_complete(step):
+        if step is None:
+            return False
+        self.drain()
+        if not self.inputs_complete(step):
             return False
         limit = (step - 1) * self.step_ns
         inputs: dict[str, list[Any]] = {}
@@ -162,6 +165,16 @@ class Lockstep:
         outputs = self.step_fn(step, step * self.step_ns, inputs)
         self.publish(step, outputs)
         return True
+
+    def drain(self) -> None:
+        """Take every message the input readers hold right now (see the module docstring)."""
+        for topic, sub in self.subs.items():
+            with sub.handle:
+                while True:
+                    taken = sub.handle.take_message(sub.msg_type, sub.raw)
+                    if taken is None:
+                        break
+                    self._on_input(topic, taken[0])
 
     def publish(self, step: int, outputs: dict[str, list[dict[str, Any]]]) -> None:
         """Publish a step's outputs, fence the sporadic ones, then StepDone."""

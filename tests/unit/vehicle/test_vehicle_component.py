@@ -111,33 +111,39 @@ def rocket_equation(t: float) -> tuple[float, float]:
 
 @pytest.mark.parametrize("mode", ["6dof", "1dof"])
 def test_rocket_equation_at_constant_thrust(mode: str) -> None:
-    """Burnout speed and height against v = ve ln(m0/m) - g t and its integral; the mass
-    is a held input (one bus step old), which costs O(step) (here < 3e-4 relative); apogee
-    h_b + v_b^2 / 2g at t_b + v_b / g."""
-    step = 0.01
-    veh, outs = fly(vacuum(mode, step_s=step), constant_thrust, t_end_s=52.0,
-                    until_landed=False)
+    """Burnout speed and height against v = ve ln(m0/m) - g t and its integral. The mass is
+    a held input (the value at the start of each bus step), which lowers the burnout speed
+    by the first-order bias (dt/2) mdot ve (1/m1 - 1/m0): ours must equal exact - bias to
+    2 % of the bias (measured: 0.03 %). Then a vacuum coast: apogee = z_b + v_b^2 / 2g from
+    our own burnout state, exactly (RK4 is exact for constant gravity)."""
+    step = 0.02
+    _, outs = fly(vacuum(mode, step_s=step), constant_thrust, t_end_s=50.0,
+                  until_landed=False)
     ev = events(outs)
     h_b, v_b = rocket_equation(BURN_S)
+    bias = 0.5 * step * MDOT * VE_M_S * (1.0 / DRY_KG - 1.0 / (DRY_KG + PROP_KG))
     assert ev["BURNOUT"]["t_s"] == pytest.approx(BURN_S, abs=1e-9)
-    apogee = h_b + v_b ** 2 / (2 * G)
-    assert ev["APOGEE"]["altitude_m"] == pytest.approx(apogee, rel=1e-3)
-    assert ev["APOGEE"]["t_s"] == pytest.approx(BURN_S + v_b / G, rel=1e-3)
-    # burnout state from the odometry sample at the burnout step
-    pos = outs[round(BURN_S / step)][topics.ODOM][0]["pose"]["pose"]["position"]
-    assert pos["z"] == pytest.approx(h_b, rel=3e-4)
-    assert ev["BURNOUT"]["speed_m_s"] == pytest.approx(v_b, rel=3e-4)
+    assert ev["BURNOUT"]["speed_m_s"] - v_b == pytest.approx(-bias, rel=0.02)
+    # the same bias integrated: (dt/2) ve (ln(m0/m1) - mdot t_b / m0), 0.87 m here
+    m0, m1 = DRY_KG + PROP_KG, DRY_KG
+    bias_h = 0.5 * step * VE_M_S * (math.log(m0 / m1) - MDOT * BURN_S / m0)
+    z_b = outs[round(BURN_S / step)][topics.ODOM][0]["pose"]["pose"]["position"]["z"]
+    assert z_b - h_b == pytest.approx(-bias_h, rel=0.02)
+    v_obs = ev["BURNOUT"]["speed_m_s"]
+    # (the event detail carries 6 decimals)
+    assert ev["APOGEE"]["altitude_m"] == pytest.approx(z_b + v_obs ** 2 / (2 * G), rel=1e-8)
+    assert ev["APOGEE"]["t_s"] == pytest.approx(BURN_S + v_obs / G, abs=1e-7)
 
 
 def test_held_mass_error_shrinks_with_the_bus_step() -> None:
-    """The ZOH mass error is first order: 5x smaller step, about 5x smaller error."""
+    """The ZOH mass error is first order: 5x smaller step, 5x smaller error."""
     _, v_b = rocket_equation(BURN_S)
     errs = []
     for step in (0.02, 0.004):
-        _, outs = fly(vacuum("1dof", step_s=step), constant_thrust, t_end_s=10.5,
+        _, outs = fly(vacuum("1dof", step_s=step), constant_thrust, t_end_s=10.1,
                       until_landed=False)
         errs.append(abs(events(outs)["BURNOUT"]["speed_m_s"] - v_b))
-    assert 4.0 < errs[0] / errs[1] < 6.0
+    assert errs[0] / errs[1] == pytest.approx(5.0, rel=0.02)
 
 
 def test_vacuum_ballistic_flight_and_energy() -> None:
@@ -273,8 +279,10 @@ def test_fast_aero_equals_aero_loads(source: str) -> None:
     ap = aero_params(**kw)
     fast = _FastAero(ap)
     rng = np.random.default_rng(1)
-    for _ in range(50):
-        v = rng.normal([150, 0, 0], [120, 20, 20])
+    cases = [rng.normal([150, 0, 0], [120, 20, 20]) for _ in range(50)]
+    cases += [np.array([400.0, 5.0, -3.0]), np.array([1000.0, 20.0, 10.0]),
+              np.array([2200.0, 30.0, 0.0])]   # supersonic, and above the Mach 5 grid
+    for v in cases:
         w = rng.normal(0, 1.0, 3)
         cg = rng.uniform(0.8, 1.3)
         ref = aero_loads(ap, velocity_air_flu_m_s=v, omega_flu_rad_s=w, density_kg_m3=0.9,
@@ -350,3 +358,53 @@ def test_fast_air_equals_the_atmosphere_model(model: str) -> None:
         assert (rho, sound, p) == pytest.approx(
             (ref.density_kg_m3, ref.speed_of_sound_m_s, ref.pressure_pa), rel=1e-12)
     assert fast.at(2.0e6) == (0.0, fast.top.speed_of_sound_m_s, 0.0)   # vacuum above
+
+
+def test_stable_rocket_weathercocks_into_the_wind() -> None:
+    """A 10 m/s wind FROM the east (meteorological 90 deg) on a vertical launch: after rail
+    exit the stable rocket turns its nose toward the east (into the wind) and the air it
+    meets comes from the east; without wind it stays vertical."""
+    from hybrid_sitl.models.wind import WindParams
+
+    def motor(t):
+        return (THRUST_N, 0.0) if t < 2.0 else (0.0, 0.0)
+
+    def nose_east(outs, k):
+        q = outs[k][topics.ODOM][0]["pose"]["pose"]["orientation"]
+        from hybrid_sitl.models.rigid_body import quat_to_matrix
+        return quat_to_matrix(np.array([q["w"], q["x"], q["y"], q["z"]]))[:, 0]
+
+    base = dict(mass=mass_params(), aero=aero_params(), step_s=0.01, substep_s=0.01,
+                rail=RailParams(length_m=2.0, elevation_deg=90.0))
+    windy = VehicleParams(**base, wind=WindParams(speed_m_s=(10.0,), direction_deg=(90.0,)))
+    _, outs = fly(windy, motor, t_end_s=3.0, until_landed=False)
+    n = nose_east(outs, -1)
+    assert n[0] > 0.02 and abs(n[1]) < 1e-9
+    env = outs[-1][topics.ENVIRONMENT][0]
+    assert env["wind_east_m_s"] == pytest.approx(-10.0)
+    assert env["angle_of_attack_rad"] < math.radians(10.0)
+    _, calm = fly(VehicleParams(**base), motor, t_end_s=3.0, until_landed=False)
+    np.testing.assert_allclose(nose_east(calm, -1), [0, 0, 1], atol=1e-12)
+
+
+def test_bus_rate_enters_only_through_the_held_inputs() -> None:
+    """6-DOF finned rocket with a thrust ramp, substeps equal to the bus step. The bus step
+    matters only through the held (zero-order) thrust and mass, a first-order effect:
+    against a 2.5 ms reference, 20 ms and 10 ms differ in the ratio (20 - 2.5)/(10 - 2.5)
+    = 2.33, and 10 ms is within 0.3 % of it at 6 s (measured 20 ms vs 5 ms: 0.5 %)."""
+    def motor(t):
+        return (min(1.0, t / 0.5) * THRUST_N, PROP_KG * max(0.0, 1.0 - t / 3.0)) if t < 3.0 \
+            else (0.0, 0.0)
+
+    res = {}
+    for step in (0.02, 0.01, 0.0025):
+        p = VehicleParams(mass=mass_params(), aero=aero_params(), step_s=step, substep_s=step,
+                          rail=RailParams(length_m=3.0, elevation_deg=80.0, azimuth_deg=10.0))
+        _, outs = fly(p, motor, t_end_s=6.0, until_landed=False)
+        pos = outs[-1][topics.ODOM][0]["pose"]["pose"]["position"]
+        res[step] = np.array([pos["x"], pos["y"], pos["z"]])
+    ref = res[0.0025]
+    e20 = np.linalg.norm(res[0.02] - ref)
+    e10 = np.linalg.norm(res[0.01] - ref)
+    assert e20 / e10 == pytest.approx(17.5 / 7.5, rel=0.1)
+    assert e10 < 3e-3 * np.linalg.norm(ref)

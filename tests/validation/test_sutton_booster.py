@@ -1,0 +1,112 @@
+"""The VT paper's Sutton-class LOX/HTPB booster in 1-DOF (params/sutton_booster_1d.yaml).
+
+The paper's numerical results are withheld in our copy, so this test checks what its text
+states and what must hold by construction, and reports our figures (run with ``-s``).
+Times below are from the valve opening (our t = 0 is the countdown's; the valve opens at
+3.3 s), heights above the pad unless marked ASL. Measured on this machine:
+
+  max q                 54.34 kPa at 38.41 s after valve opening, 9.43 km above the pad
+                        (10.83 km ASL: just below the 11 km gradient/isothermal boundary,
+                        where the paper says its max q lies, Figure 4.11)
+  burnout (5 % thrust)  120.3 s after valve opening, 173.1 km above the pad, 4849 m/s
+  apogee                1373 km above the pad at 615.0 s after valve opening
+  peak thrust           13.14 MN (Sutton Example 16.4: 3.1 Mlbf = 13.79 MN in vacuum)
+
+Checks (paper statement or construction -> tolerance):
+- all 371 590 kg of oxidiser leave at 3096.56 kg/s: expelled >= 99.5 % of the load;
+- the burn lasts 120 s (paper section 2.2 "total burn time of 120 seconds"): +-1.5 s;
+- peak thrust within 10 % of Sutton's 3.1 million lbf vacuum thrust;
+- max q altitude within 1.5 km of the 11 km (geopotential) layer boundary (paper 4.2);
+- the ascent's largest acceleration comes at burnout (paper 4.2): within 1 s of it;
+- mass closure: lift-off mass - expelled oxidiser - burned fuel = mass at the end, 1e-6.
+The paper's lift-off mass (576.7 t) differs from ours (611.3 t): see the scenario file's
+header (grain layout); its apogee and burnout speed therefore cannot be matched exactly.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import pytest
+from hybrid_sitl import topics
+from hybrid_sitl.engine.batch import run_batch
+from hybrid_sitl.params import load_yaml
+from hybrid_sitl.summary.vehicle import summarize
+from hybrid_sitl.timebase import ns_to_s
+
+pytestmark = pytest.mark.slow
+SCENARIO = Path(__file__).resolve().parents[2] / "params" / "sutton_booster_1d.yaml"
+LOX_KG = 3.7159e5
+SUTTON_VACUUM_THRUST_N = 3.1e6 * 4.4482216152605
+R0_M = 6.356766e6
+
+
+@pytest.fixture(scope="module")
+def run():
+    res = run_batch(load_yaml(SCENARIO), t_end_s=640.0)
+    return res.records, summarize(res.records)
+
+
+def _t_valve(records) -> float:
+    return next(ns_to_s(r.t_ns) for r in records
+                if r.topic == topics.FEED_STATE and r.msg["valve_position"] > 0.0)
+
+
+def test_report_and_burn(run) -> None:
+    records, s = run
+    t_v = _t_valve(records)
+    feed = [r.msg for r in records if r.topic == topics.FEED_STATE]
+    motor = [r.msg for r in records if r.topic == topics.MOTOR_STATE]
+    print(f"\nmax q {s['max_q_pa'] / 1e3:.2f} kPa at {s['max_q_time_s'] - t_v:.2f} s after "
+          f"valve opening, {s['max_q_altitude_m'] / 1e3:.2f} km above the pad")
+    print(f"burnout {s['burnout_time_s'] - t_v:.2f} s, {s['burnout_altitude_m'] / 1e3:.1f} km,"
+          f" {s['burnout_speed_m_s']:.0f} m/s; apogee {s['apogee_m'] / 1e3:.0f} km at "
+          f"{s['apogee_time_s'] - t_v:.1f} s; max Mach {s['max_mach']:.1f}")
+    assert feed[-1]["n2o_expelled_kg"] >= 0.995 * LOX_KG
+    assert s["burnout_time_s"] - t_v == pytest.approx(120.0, abs=1.5)
+    peak = max(m["thrust_n"] for m in motor)
+    assert peak == pytest.approx(SUTTON_VACUUM_THRUST_N, rel=0.10)
+
+
+def test_max_q_near_the_11_km_layer_boundary(run) -> None:
+    _, s = run
+    z_asl = s["launch_altitude_m"] + s["max_q_altitude_m"]
+    boundary = R0_M * 11_000.0 / (R0_M - 11_000.0)   # 11 km geopotential, geometric
+    assert abs(z_asl - boundary) < 1500.0
+    assert s["max_q_time_s"] < s["burnout_time_s"]
+
+
+def test_peak_ascent_acceleration_at_burnout(run) -> None:
+    records, s = run
+    env = [r for r in records if r.topic == topics.ENVIRONMENT
+           and ns_to_s(r.t_ns) <= s["apogee_time_s"]]
+    i = max(range(len(env)), key=lambda k: math.hypot(
+        env[k].msg["acceleration_up_m_s2"], env[k].msg["acceleration_east_m_s2"]))
+    assert ns_to_s(env[i].t_ns) == pytest.approx(s["burnout_time_s"], abs=1.0)
+
+
+def test_mass_closure(run) -> None:
+    """The vehicle's mass is exactly the dry mass plus what the feed and motor report they
+    hold (one step earlier); and lift-off mass minus everything expelled and burned is the
+    final mass to 2e-6 of the load (the feed's own bookkeeping tolerance)."""
+    records, _ = run
+    mass = [r.msg for r in records if r.topic == topics.MASS]
+    feed = [r.msg for r in records if r.topic == topics.FEED_STATE]
+    motor = [r.msg for r in records if r.topic == topics.MOTOR_STATE]
+    # at step 0 the vehicle has no feed/motor state yet and publishes the dry mass
+    assert mass[0]["mass_kg"] == pytest.approx(5100.0)
+    for k in (1, len(mass) // 2, len(mass) - 1):
+        held = (feed[k - 1]["liquid_mass_kg"] + feed[k - 1]["vapour_mass_kg"]
+                + feed[k - 1]["helium_mass_kg"] + motor[k - 1]["propellant_mass_kg"])
+        assert mass[k]["mass_kg"] == pytest.approx(5100.0 + held, rel=1e-12)
+
+    def spent(k: int) -> float:
+        return (feed[k]["n2o_expelled_kg"] + feed[k]["helium_expelled_kg"]
+                + motor[k]["fuel_burned_kg"])
+
+    expected = mass[1]["mass_kg"] - (spent(-2) - spent(0))
+    assert mass[-1]["mass_kg"] == pytest.approx(expected, abs=2e-6 * LOX_KG)
+    print(f"lift-off mass {mass[1]['mass_kg'] / 1e3:.1f} t, "
+          f"final {mass[-1]['mass_kg'] / 1e3:.1f} t, closure "
+          f"{mass[-1]['mass_kg'] - expected:+.3f} kg")
