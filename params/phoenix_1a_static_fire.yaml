@@ -20,7 +20,8 @@
 #   run: Cd 0.6 and 10 bar (HRPC v, vi). injector_sizing always uses the run's Cd and loss,
 #   so the same area is requested as 0.75 mdot_d = 1.1669 kg/s across the same 21.7 bar
 #   drop, i.e. into 65 - 10 - 21.7 = 33.3 bar: A = 1.1669 / (0.6 sqrt(2 rho 21.7 bar)),
-#   identical. (About 7.2 mm for one orifice; rho is each tank model's fill density.)
+#   identical: one 6.60 mm (ideal) / 6.63 mm (real) orifice, 3.42e-5 / 3.45e-5 m2 (rho is
+#   each tank model's fill liquid density, 743.4 / 730.5 kg/m3).
 # Consequence, not a tuning: the as-tested feed delivers about 1.25 kg/s, so our chamber
 # pressure is below the test's 36.8 bar, as HRPC's own prediction was (VALIDATION.md).
 #
@@ -36,6 +37,10 @@ sim_clock:
   ros__parameters:
     t_end_s: 40.0                # backstop: countdown 2.3 s + about 15 s of burn + tail
     end_on_events: [STATIC_FIRE_COMPLETE]   # flight_computer, mission.kind static_fire
+    # Graph runs: the real-fluid tank imports CoolProp lazily at its first vapour-phase step
+    # (models/tank_real.py _coolprop_state), which took 10-25 s wall on a loaded machine and
+    # tripped the default 10 s stall timeout; 60 s until that import moves to start-up.
+    stall_timeout_s: 60.0
 
 oxidiser_feed:
   ros__parameters:

@@ -24,6 +24,10 @@ sim_clock:
   ros__parameters:
     t_end_s: 45.0                # backstop: countdown 2.3 s + about 15 s of burn + tail
     end_on_events: [STATIC_FIRE_COMPLETE]   # flight_computer, mission.kind static_fire
+    # Graph runs: the real-fluid tank imports CoolProp lazily at its first vapour-phase step
+    # (models/tank_real.py _coolprop_state), which took 10-25 s wall on a loaded machine and
+    # tripped the default 10 s stall timeout; 60 s until that import moves to start-up.
+    stall_timeout_s: 60.0
 
 oxidiser_feed:
   ros__parameters:

@@ -39,10 +39,16 @@
 #   0.06, sweep 0.07 m) at the aft end, sized so that Barrowman gives about 3-4.5 calibers,
 #   the paper's "10 % static margin" of the 2.65 m length. Dry CG from the Table 2 mass
 #   budget placed along that layout: 1.49 m from the nose.
-# - Drag: Fig. 2 is a plot only. The table below has its shape (low-Mach skin-friction peak,
-#   transonic rise, power-off above power-on by the base drag) with values typical of a
-#   3 in minimum-diameter rocket; drag_multiplier beta = 2 is the paper's eq. 14 factor,
-#   fitted to this flight's acceleration record (section V).
+# - Drag: Fig. 2 is a plot only. The table below is a component build-up for this airframe
+#   (not Aerolab): turbulent flat-plate skin friction 0.455 / (log10 Re)^2.58 (Re over the
+#   2.65 m length at 1.5 km, compressibility factor (1 + 0.144 M^2)^-0.65) on the body and
+#   fin wetted areas (147 S_ref), base drag 0.12 + 0.13 M^2 power-off and 60 % of it
+#   power-on (the 48 mm nozzle exit covers 40 % of the base), a transonic wave-drag rise of
+#   0.25 at M 1.05, and 0.03 for the external ball-valve protuberance (III.A.2). Its shape is
+#   Fig. 2's (low-Mach skin-friction peak, transonic peak, power-off above power-on).
+#   drag_multiplier beta = 2 is the paper's eq. 14 factor, "roughly equal to 2", fitted to
+#   this flight's acceleration record (section V); without it the apogee is ~3990 m (+39 %),
+#   the paper's own "substantially over-predicted" apogee (II.C).
 # - Launch stand: vertical (the 1-DOF design assumption of II.C), guide wheels 3 ft apart in
 #   three sets (III.A.1): 1.8 m of guided travel. No wind (not reported).
 # - Parachutes (III.D): 48 in circular drogue, Cd 0.75 -> CdS = 0.75 pi (0.6096 m)^2 =
@@ -98,8 +104,8 @@ vehicle:
       fin_sweep_m: 0.07
       fin_leading_edge_from_nose_m: 2.53
       mach: [0.0, 0.1, 0.3, 0.6, 0.8, 0.95, 1.05, 1.2, 1.5, 2.0]
-      cd_power_off: [0.55, 0.50, 0.42, 0.40, 0.42, 0.55, 0.65, 0.62, 0.55, 0.48]
-      cd_power_on: [0.45, 0.40, 0.33, 0.31, 0.33, 0.45, 0.55, 0.53, 0.47, 0.41]
+      cd_power_off: [0.69, 0.63, 0.56, 0.55, 0.56, 0.67, 0.82, 0.73, 0.61, 0.48]  # build-up
+      cd_power_on: [0.64, 0.58, 0.51, 0.48, 0.48, 0.58, 0.73, 0.65, 0.54, 0.43]   # (header)
       drag_multiplier: 2.0        # beta of Stanford eq. 14, "roughly equal to 2"
     drogue:
       cd_s_m2: 0.876              # 48 in circular, Cd 0.75
@@ -124,6 +130,8 @@ oxidiser_feed:
   ros__parameters:
     method: tank
     mode: real                    # CoolProp equilibrium tank
+    max_substep_s: 0.0025         # the vapour-phase tail converges only below ~2.5 ms: at
+                                  # 5 ms the apogee is 30 m (1 %) lower, at 10 ms 120 m
     tank:
       volume_m3: 2.937e-3         # 72 % liquid fill at 293.15 K (see header)
       n2o_mass_kg: 1.66           # Table 2

@@ -24,7 +24,7 @@ import sys
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, TextIO
+from typing import TYPE_CHECKING, Any, TextIO
 
 import numpy as np
 
@@ -32,6 +32,9 @@ from hybrid_sitl import topics
 from hybrid_sitl.engine.batch import BatchResult, run_batch
 from hybrid_sitl.params import ScenarioError, load_yaml
 from hybrid_sitl.timebase import ns_to_s
+
+if TYPE_CHECKING:
+    from hybrid_sitl.io.validation_plots import PlotMarks
 
 __all__ = ["CASES", "Case", "Check", "CheckResult", "RunResult", "evaluate", "format_table",
            "case_scenario", "measures", "run_case", "run_validation", "series"]
@@ -83,7 +86,7 @@ class Case:
     source: str = ""
     tank_modes: tuple[str, ...] = ("ideal", "real")
     time_zero_event: str = ""
-    plot_marks: Any = None          # hybrid_sitl.io.validation_plots.PlotMarks (lazy import)
+    plot_marks: Callable[[], PlotMarks] | None = None   # built lazily (matplotlib import)
     plot_t_max_s: float | None = None
 
 
@@ -118,7 +121,7 @@ class RunResult:
         return all(c.passed for c in self.checks)
 
 
-def _pv1_marks() -> Any:
+def _pv1_marks() -> PlotMarks:
     from hybrid_sitl.io.validation_plots import PaperPoint, PlotMarks, ReferenceTime, TargetBand
     return PlotMarks(
         points=(PaperPoint("thrust", 2.2, 3156.9, "test peak 3156.9 N at 2.2 s"),
@@ -130,7 +133,7 @@ def _pv1_marks() -> Any:
         times=(ReferenceTime(10.0, "test: liquid N2O gone (about 10 s)"),))
 
 
-def _ssrp_marks() -> Any:
+def _ssrp_marks() -> PlotMarks:
     from hybrid_sitl.io.validation_plots import PlotMarks, ReferenceTime, TargetBand
     return PlotMarks(
         bands=(TargetBand("thrust", 4500.0, 6500.0, "target peak 4500-6500 N"),),
@@ -258,8 +261,7 @@ def format_table(runs: Sequence[RunResult]) -> str:
 
 def _plot(case: Case, runs: Sequence[RunResult], out_dir: Path) -> Path:
     from hybrid_sitl.io.validation_plots import PlotMarks, RunSeries, plot_static_fire
-    marks = case.plot_marks() if callable(case.plot_marks) else (case.plot_marks
-                                                                  or PlotMarks())
+    marks = case.plot_marks() if case.plot_marks is not None else PlotMarks()
     data = [RunSeries(f"ours, {r.label} tank" if case.tank_modes else "ours",
                       r.series["time_s"], r.series["thrust_n"],
                       r.series["chamber_pressure_pa"], r.series["tank_pressure_pa"])
@@ -310,11 +312,16 @@ def run_validation(cases: list[str], out_dir: Path, stream: TextIO | None = None
         case = CASES[name]
 
         def progress(label: str, t_s: float, _i: int = i, _name: str = name) -> None:
-            print(f"\r[{_i}/{len(names)}] {_name} [{label}]: t = {t_s:6.1f} s",
-                  end="", file=sys.stderr, flush=True)
+            # A live counter on a terminal; one line per run in a log.
+            head = f"[{_i}/{len(names)}] {_name} [{label}]"
+            if sys.stderr.isatty():
+                print(f"\r{head}: sim t = {t_s:6.1f} s", end="", file=sys.stderr, flush=True)
+            elif t_s == 0.0:
+                print(f"{head}: running", file=sys.stderr, flush=True)
 
         runs = run_case(case, progress)
-        print(file=sys.stderr)
+        if sys.stderr.isatty():
+            print(file=sys.stderr)
         png = _plot(case, runs, out_dir)
         js = _write_json(case, runs, out_dir)
         print(f"[{i}/{len(names)}] {name}: {'pass' if all(r.passed for r in runs) else 'FAIL'}"

@@ -11,14 +11,15 @@ PV-1 (HRPC section 4, hot-fire test). Injector sized as designed (Cd 0.8, 6.5 ba
 loss, 1.556 kg/s into 36.8 bar: HRPC's "designed/calculated" values) and run as tested
 (Cd 0.6, 10 bar: HRPC's inputs v and vi); see the scenario header. It delivers about
 1.25 kg/s at full tank.
-- peak thrust 3156.9 N / 2973 N, 2973 N / -5.8 %, -5.8 % / +/-10 %: pass.
+- peak thrust 3156.9 N / 2973 N, 2972 N / -5.8 %, -5.8 % / +/-10 %: pass.
 - peak chamber pressure 36.8 bar / 29.9 bar, 29.9 bar / -18.7 % / +/-15 %: FAIL (xfail,
   strict). The test's own figures disagree with our nozzle: F / (Pc A_t) = 3156.9 N /
   (36.8 bar x 6.975e-4 m2) = 1.23, our CEA CF (eps 5.99, lambda 0.985, 1 atm) is 1.42-1.47,
   so thrust and chamber pressure can be met together only if Pc lands in 31.3-33.6 bar.
   Sized to reproduce 36.8 bar instead (Cd 0.6 / 10 bar, 1.556 kg/s, 18.2 bar drop, the feed
-  engineer's scratch), the real tank gives 36.6 bar steady (41.7 bar ignition peak), 3750 N
-  steady (4356 N peak, +38 %) and depletion at 11.3 s: pressure right, thrust 19 % high.
+  engineer's scratch, 8.0 mm instead of our 6.6 mm orifice), both tanks give 36.6 bar
+  steady (41.7 bar ignition peak) and 3750 N steady (4356 N peak, +38 %), depletion at
+  11.3 s (real) / 12.8 s (ideal): pressure and liquid phase right, thrust 19 % high.
   HRPC's own model also under-predicted the chamber pressure (VALIDATION.md).
 - liquid depletion ~10 s / 15.5 s, 13.7 s / +5.5 s, +3.7 s / 9-14 s: the real-fluid tank
   passes, the ideal-gas tank fails (xfail, strict): its Perry-property ullage holds 2.2 kg
@@ -26,13 +27,13 @@ loss, 1.556 kg/s into 36.8 bar: HRPC's "designed/calculated" values) and run as 
   liquid-phase" limitation of the ideal-gas blowdown. The real tank is the closer one.
 
 SSRP phase 2 (HRPC section 3.3; injector fully given, load assumed 20 kg at 293.15 K):
-- peak thrust > 5000 N (Karabeyoglu 5000 N) / 5724 N, 5667 N / +14.5 %, +13.3 % /
+- peak thrust > 5000 N (Karabeyoglu 5000 N) / 5725 N, 5667 N / +14.5 %, +13.3 % /
   4500-6500 N: pass (the peak is the ignition transient; about 4800 N 0.1 s later).
 - liquid depletion 11.2 s (Karabeyoglu) / 12.4 s, 12.6 s / +1.2 s, +1.4 s / 10-15 s: pass
   (HRPC 13.8 s).
 
 Conservation on every coupled run: N2O + helium loaded = in the tank + expelled, at every
-/feed/state message, to 1e-6 relative (max error is ~1e-15 relative).
+/feed/state message, to 1e-6 relative (max error measured: 1.1e-14 relative).
 """
 
 from __future__ import annotations
@@ -45,6 +46,7 @@ import pytest
 from hybrid_sitl import topics
 from hybrid_sitl.engine.batch import BatchResult, run_batch
 from hybrid_sitl.io.validation_plots import PaperPoint, PlotMarks, RunSeries, plot_static_fire
+from hybrid_sitl.params import ScenarioError
 from hybrid_sitl.validation import (
     CASES,
     Check,
@@ -52,6 +54,7 @@ from hybrid_sitl.validation import (
     evaluate,
     format_table,
     measures,
+    run_validation,
 )
 
 PV1 = "phoenix_1a_static_fire"
@@ -109,6 +112,12 @@ def test_plot_writes_a_png(tmp_path) -> None:
     path = plot_static_fire(tmp_path / "x.png", "synthetic", runs,
                             PlotMarks(points=(PaperPoint("thrust", 2.2, 3156.9, "test"),)))
     assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and path.stat().st_size > 10_000
+
+
+def test_unknown_case_is_bad_input(tmp_path) -> None:
+    """An unknown case name is a ScenarioError naming the known cases (CLI: exit 2)."""
+    with pytest.raises(ScenarioError, match="known: phoenix_1a_static_fire"):
+        run_validation(["no_such_case"], tmp_path)
 
 
 def test_registry_scenarios_load_and_validate() -> None:
@@ -171,7 +180,7 @@ def test_pv1_real_tank_is_closer_to_the_test() -> None:
 @pytest.mark.slow
 @pytest.mark.parametrize("mode", MODES)
 def test_ssrp_peak_thrust(mode: str) -> None:
-    """SSRP peak thrust 4500-6500 N (reported > 5000 N; ours 5724 N ideal, 5667 N real)."""
+    """SSRP peak thrust 4500-6500 N (reported > 5000 N; ours 5725 N ideal, 5667 N real)."""
     assert 4500.0 <= _m(SSRP, mode)["peak_thrust_n"] <= 6500.0
 
 

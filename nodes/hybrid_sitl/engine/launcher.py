@@ -22,6 +22,8 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import yaml
+
 from hybrid_sitl.engine.graph_plan import CLOCK_NODE, RECORDER, plan
 
 PROFILE = Path(__file__).resolve().parents[1] / "data" / "fastdds_loopback.xml"
@@ -87,17 +89,40 @@ class Launcher:
         self._status = ""
 
     # -- processes ----------------------------------------------------------------------------
-    def command(self, name: str, module: str, params: dict[str, str], graph_file: Path
-                ) -> list[str]:
-        """The command line of one node."""
+    def command(self, name: str, module: str, overrides: Path) -> list[str]:
+        """The command line of one node: the scenario, then the run's overrides file.
+
+        Overrides go in a second parameter file, not ``-p``: a ``-p`` value does not beat a
+        node-specific value of the same name in the scenario file, a later file does.
+        """
         cmd = [sys.executable, "-m", f"hybrid_sitl.nodes.{module}", "--ros-args",
                "-r", f"__node:={name}", "--params-file", str(self.run.scenario_path),
-               "-p", f"lockstep_graph:={graph_file}", "-p", "use_sim_time:=true"]
-        if self.run.seed is not None:
-            cmd += ["-p", f"seed:={self.run.seed}"]
-        for key, value in params.items():
-            cmd += ["-p", f"{key}:={value}"]
+               "--params-file", str(overrides)]
         return cmd + self.run.extra_args.get(name, [])
+
+    def overrides(self, graph_file: Path) -> dict:
+        """The run's parameter overrides, per node section (ROS 2 parameter YAML)."""
+        run = self.run
+        every: dict = {"use_sim_time": True, "lockstep_graph": str(graph_file)}
+        if run.seed is not None:
+            every["seed"] = int(run.seed)
+        clock: dict = {}
+        if run.t_end_s is not None:
+            clock["t_end_s"] = float(run.t_end_s)
+        if run.rtf is not None:
+            clock["real_time_factor"] = float(run.rtf)
+        if run.participants:
+            clock["participants"] = list(run.participants)
+        out = {"/**": {"ros__parameters": every},
+               RECORDER: {"ros__parameters": {"bag_path": str(run.bag_path),
+                                              "storage": run.storage}}}
+        if clock:
+            out[CLOCK_NODE] = {"ros__parameters": clock}
+        if run.seed is not None:   # beat a node-specific seed in the scenario too
+            for name in run.nodes:
+                out.setdefault(name, {"ros__parameters": {}})["ros__parameters"]["seed"] = \
+                    int(run.seed)
+        return out
 
     def start(self, name: str, cmd: list[str]) -> None:
         """Start one node in its own session (our signals reach it only through us)."""
@@ -194,19 +219,13 @@ class Launcher:
         tmp = Path(tempfile.mkdtemp(prefix="hybrid_sitl_run_"))
         graph_file = tmp / "graph.json"
         graph_file.write_text(json.dumps(graph, indent=1))
-        clock_params = {}
-        if run.t_end_s is not None:
-            clock_params["t_end_s"] = repr(float(run.t_end_s))
-        if run.rtf is not None:
-            clock_params["real_time_factor"] = repr(float(run.rtf))
-        if run.participants:
-            clock_params["participants"] = "[" + ",".join(f"'{p}'" for p in run.participants) + "]"
-        self.start(RECORDER, self.command(RECORDER, "bag_recorder", {
-            "bag_path": str(run.bag_path), "storage": run.storage}, graph_file))
+        overrides = tmp / "overrides.yaml"
+        overrides.write_text(yaml.safe_dump(self.overrides(graph_file), sort_keys=False))
+        self.start(RECORDER, self.command(RECORDER, "bag_recorder", overrides))
         for name in run.nodes:
             module = name if name in _NODE_MODULES else "component_node"
-            self.start(name, self.command(name, module, {}, graph_file))
-        self.start(CLOCK_NODE, self.command(CLOCK_NODE, "sim_clock", clock_params, graph_file))
+            self.start(name, self.command(name, module, overrides))
+        self.start(CLOCK_NODE, self.command(CLOCK_NODE, "sim_clock", overrides))
         while True:
             time.sleep(0.05)
             if self.interrupted is not None:
@@ -228,9 +247,10 @@ class Launcher:
                                         wall_time_s=time.monotonic() - wall0)
 
     def _outcome(self, code: int, wall0: float) -> GraphOutcome:
-        end = dict(kv.split("=", 1) for kv in self.end_line.split()[1:]) if self.end_line else {}
+        head, _, reason = self.end_line.partition(" reason=")
+        end = dict(kv.split("=", 1) for kv in head.split()[1:]) if self.end_line else {}
         if code == 0 and end:
-            return GraphOutcome(0, end.get("reason", "end").replace("_", " "),
+            return GraphOutcome(0, reason or "end",
                                 steps=int(end["step"]) + 1,
                                 sim_time_s=float(end["sim_time_s"]),
                                 wall_time_s=float(end["wall_time_s"]))

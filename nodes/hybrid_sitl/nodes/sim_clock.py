@@ -149,7 +149,7 @@ def spin(node: SimClock, executor: SingleThreadedExecutor) -> None:
         if node.conductor.is_last(step):
             wall = time.monotonic() - wall0
             print(f"END step={step} sim_time_s={ns_to_s(t_ns):.6f} wall_time_s={wall:.3f} "
-                  f"reason={node.conductor.end_reason.replace(' ', '_')}", flush=True)
+                  f"reason={node.conductor.end_reason}", flush=True)
             node.finished = True
             return
         step += 1

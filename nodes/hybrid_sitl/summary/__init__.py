@@ -9,6 +9,7 @@ whenever they record the same messages.
 from __future__ import annotations
 
 import importlib
+import math
 from collections.abc import Sequence
 from typing import Any
 
@@ -34,7 +35,18 @@ def summarize(records: Sequence[Record], **run: Any) -> dict[str, Any]:
             continue
         out.update(module.summarize(records))
     out.setdefault("events", [])
-    return out
+    return _no_nan(out)
+
+
+def _no_nan(value: Any) -> Any:
+    """NaN (a figure that does not exist in this run) as None, so the JSON is valid."""
+    if isinstance(value, float) and math.isnan(value):
+        return None
+    if isinstance(value, dict):
+        return {k: _no_nan(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_no_nan(v) for v in value]
+    return value
 
 
 def physical(summary: dict[str, Any]) -> dict[str, Any]:
