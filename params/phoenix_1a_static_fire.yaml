@@ -37,10 +37,10 @@ sim_clock:
   ros__parameters:
     t_end_s: 40.0                # backstop: countdown 2.3 s + about 15 s of burn + tail
     end_on_events: [STATIC_FIRE_COMPLETE]   # flight_computer, mission.kind static_fire
-    # Graph runs: the real-fluid tank imports CoolProp lazily at its first vapour-phase step
-    # (models/tank_real.py _coolprop_state), which took 10-25 s wall on a loaded machine and
-    # tripped the default 10 s stall timeout; 60 s until that import moves to start-up.
-    stall_timeout_s: 60.0
+    # Wall time a node may take for one step before the run halts as stalled. CoolProp (the
+    # real-fluid tank) now loads at start-up (tank_real.warm_up), so the default would do;
+    # 20 s leaves room for a heavily loaded CI machine.
+    stall_timeout_s: 20.0
 
 oxidiser_feed:
   ros__parameters:

@@ -14,10 +14,11 @@
 # ground 1190 m above sea level (V); drogue at apogee, main at 1500 ft above ground (III.D).
 #
 # Assumed (the paper does not give them), and why:
-# - Tank volume: "72 % fill" read as the liquid volume fraction at a 293.15 K fill:
-#   V = 1.66 kg / (0.72 * 785.1 kg/m^3) = 2.937e-3 m^3 (CoolProp liquid density at 293.15 K,
-#   REFERENCES.md; the paper's 1222 kg/m^3 is not saturated N2O at any launch temperature).
-#   Inner diameter 3 in - 2 * 1/8 in = 69.85 mm, so an inner length of 0.766 m.
+# - Tank volume: "72 % fill" read as the liquid volume fraction at a 293.15 K fill, the
+#   rest saturated vapour: V = 1.66 kg / (0.72 * 785.1 + 0.28 * 158.0 kg/m^3) = 2.7235e-3
+#   m^3 (CoolProp densities at 293.15 K, REFERENCES.md; the paper's 1222 kg/m^3 is not
+#   saturated N2O at any launch temperature). Inner diameter 3 in - 2 * 1/8 in = 69.85 mm,
+#   so an inner length of 0.711 m.
 # - Fill temperature 293.15 K (Mojave, November; vapour pressure 50.5 bar). No helium.
 # - Injector: Cd 0.42 with the SPI model (the paper's eq. 6 is SPI); the feed loss is 0
 #   because eq. 12 measured Cd across the whole tank-to-chamber drop (valve included).
@@ -88,7 +89,7 @@ vehicle:
       body_length_m: 2.65         # assumed overall length
       tank_top_from_nose_m: 1.24  # after nose (0.33 m) and 36 in phenolic tube (Table 2)
       tank_inner_diameter_m: 0.06985   # 3 in minus two 1/8 in walls (III.E)
-      tank_length_m: 0.766        # 2.937e-3 m^3 / (pi 0.06985^2 / 4)
+      tank_length_m: 0.711        # 2.7235e-3 m^3 / (pi 0.06985^2 / 4)
       grain_centre_from_nose_m: 2.32
       grain_outer_diameter_m: 0.06785  # = final port diameter (III.B)
       grain_length_m: 0.3002
@@ -133,12 +134,12 @@ oxidiser_feed:
     max_substep_s: 0.0025         # the vapour-phase tail converges only below ~2.5 ms: at
                                   # 5 ms the apogee is 30 m (1 %) lower, at 10 ms 120 m
     tank:
-      volume_m3: 2.937e-3         # 72 % liquid fill at 293.15 K (see header)
+      volume_m3: 2.7235e-3        # 72 % liquid fill at 293.15 K (see header)
       n2o_mass_kg: 1.66           # Table 2
       helium_mass_kg: 0.0         # self-pressurised, no supercharge
       temperature_k: 293.15       # assumed fill temperature
       wall_mass_kg: 0.0
-    tank_length_m: 0.766
+    tank_length_m: 0.711
     injector:
       model: spi                  # Stanford eq. 6
       orifice_count: 13           # III.B

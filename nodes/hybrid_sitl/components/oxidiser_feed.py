@@ -167,6 +167,8 @@ class OxidiserFeed(Component):
     def reset(self) -> None:
         """Load the tank (ParameterError for an impossible load), valve at its initial position."""
         p: OxidiserFeedParams = self.params
+        if p.mode == "real":
+            tank_real.warm_up()
         self.model = feed_params(p)
         self.state = fs.initial_state(self.model)
         self.valve_command = p.valve.initial_position

@@ -197,10 +197,10 @@ def _static_fire(fig: Figure, records: Sequence[Record], summary: dict[str, Any]
         if i >= 2:
             ax.set_xlabel("sim time [s]")
     name = summary.get("scenario") or "run"
+    pc_bar = (summary.get("peak_chamber_pressure_pa") or 0.0) / _PA_PER_BAR
     fig.suptitle(
         f"{name} (static fire): peak thrust {_fmt(summary.get('peak_thrust_n'), 'N')}, "
-        f"peak chamber pressure {_fmt((summary.get('peak_chamber_pressure_pa') or 0.0) / 1e5,
-                                       'bar', '.1f')}, total impulse "
+        f"peak chamber pressure {_fmt(pc_bar, 'bar', '.1f')}, total impulse "
         f"{_fmt(summary.get('total_impulse_ns'), 'N s')}", fontsize=10)
 
 

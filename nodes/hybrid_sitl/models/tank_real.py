@@ -96,9 +96,15 @@ class RealTankState:
 
 @lru_cache(maxsize=1)
 def _coolprop_state() -> Any:
-    import CoolProp.CoolProp as CP  # imported once the liquid is gone
+    import CoolProp.CoolProp as CP  # slow (seconds): see warm_up()
 
     return CP, CP.AbstractState("HEOS", "NitrousOxide")
+
+
+def warm_up() -> None:
+    """Load CoolProp now (at start-up), not at the first vapour-phase step of a run, where
+    the seconds it takes would stall a lockstep graph."""
+    _coolprop_state()
 
 
 _TWO_PHASE_COLS = (P, RHO_L, RHO_V, U_L, U_V)

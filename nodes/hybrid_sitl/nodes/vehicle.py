@@ -1,4 +1,4 @@
-"""vehicle: 6-DOF / 1-DOF / 3-DOF dynamics, atmosphere, aerodynamics, mass properties,
+"""vehicle: 6-DOF / 1-DOF / 3-DOF-attitude dynamics, atmosphere, aerodynamics, mass properties,
 rail, parachutes and sensors (``components/vehicle.py``).
 
 Subscribes:
@@ -15,10 +15,13 @@ At their own rates: ``/sensors/imu`` (sensor_msgs/Imu: specific force [m/s2] and
 [rad/s] in FLU), ``/sensors/baro`` (sensor_msgs/FluidPressure [Pa]), ``/sensors/gps``
 (sensor_msgs/NavSatFix [deg, m]). Truth events on ``/sim/events``.
 Parameters (section ``vehicle``; full list with ranges in ``components.vehicle``):
-``dof`` (6 | 1 | 3), ``mass.*`` [kg, m, kg m2], ``aero.*`` (geometry [m], Cd(Mach) tables
-[1]), ``rail.*`` (length [m], elevation and azimuth [deg]), ``atmosphere.*``
-(launch altitude [m]), ``wind.*`` [m/s], ``drogue.*`` / ``main.*`` (Cd*S [m2], lag [s],
-inflation [s]), ``imu.*``, ``baro.*``, ``gps.*``; ``step_s`` [s] and ``seed`` from ``/**``.
+``mode`` ("6dof" | "1dof" | "3dof_attitude"), ``substep_s`` [s] (internal RK4 step),
+``mass.*`` [kg, m, kg m2], ``aero.*`` (geometry [m], Cd(Mach) tables [1]; absent = vacuum),
+``rail.*`` (length [m], elevation and azimuth [deg]), ``gravity.*`` (constant or inverse
+square [m/s2, m]), ``atmosphere.*`` (launch altitude [m]), ``wind.*`` [m/s, deg],
+``drogue.*`` / ``main.*`` (Cd*S [m2], lag [s], inflation [s]), ``thrusters.*`` (ACS
+positions [m] and directions [1]), ``imu.*``, ``baro.*``, ``gps.*`` (rates [Hz], noise);
+``step_s`` [s] and ``seed`` from ``/**``.
 """
 
 from __future__ import annotations
