@@ -4,6 +4,8 @@
 # section 4 / Table 2 (motor). The real flight (Overberg, 2014) reached 2.5 km after the
 # nozzle was damaged shortly after ignition; the prediction for the oxidiser load on board
 # was 6 km (section 4). This scenario is the NOMINAL flight: it should land near 6 km.
+# Result (batch, seed 0): apogee 5172 m (-14 %); a vertical rail gives 5426 m, a 30 kg
+# load (Table 2 capacity, same 95 kg lift-off) 10.4 km (docs/flights.md).
 #
 # Propulsion: the oxidiser_feed and motor sections are copied from
 # params/phoenix_1a_static_fire.yaml (the PV-1 static fire, validated against HRPC Figs 8-9)
@@ -45,7 +47,12 @@
 #   (DESIGN.md sensor models, their default noise).
 /**:
   ros__parameters:
-    step_s: 0.01         # bus period; the FC accuracy targets hold at 0.01 (test_flights.py)
+    # Bus period 10 ms (graph speed). The FC accuracy targets hold at 10 ms; against 5 ms
+    # the Stanford apogee moves 0.5 %, but the feed-motor coupling (one step of lag each
+    # way) rings for ~0.5 s after ignition, which lifts the PEAK thrust and chamber
+    # pressure by ~8 % (2047 N / 39.0 bar against 1899 N / 36.4 bar at 5 ms): use the
+    # static-fire scenarios (5 ms) for motor peaks.
+    step_s: 0.01
     seed: 0
 
 sim_clock:

@@ -3,7 +3,7 @@
 # Source: /work/shared/papers/stanford_3in_n2o_al_paraffin_rocket.txt ("Stanford") and
 # ../shared/VALIDATION.md. Reported flight: apogee 2871 m above ground (G-Wiz, barometric),
 # 2723 m from integrated acceleration (Stanford section V). Target: within 15 % of 2871 m
-# (tests/validation/test_flights.py).
+# (tests/validation/test_flights.py). Result (batch, seed 0): 3032 m, +5.6 %.
 #
 # Given by the paper (each line below says where): wet 10.8 kg, dry 8.0 kg (Table 2); 3 in
 # airframe, aluminium pressure vessels with 1/8 in walls (III.E); N2O at 72 % fill, 1.66 kg
@@ -22,7 +22,7 @@
 # - Fill temperature 293.15 K (Mojave, November; vapour pressure 50.5 bar). No helium.
 # - Injector: Cd 0.42 with the SPI model (the paper's eq. 6 is SPI); the feed loss is 0
 #   because eq. 12 measured Cd across the whole tank-to-chamber drop (valve included).
-# - Throat: 21 mm diameter (not given), chosen so that the chamber pressure is about 60 %
+# - Throat: 21 mm diameter (not given), chosen so that the chamber pressure is 60-65 %
 #   of the tank pressure at the start of the burn (the cold-flow 0.68 kg/s then needs an
 #   injector drop of ~19 bar, eq. 6) - the usual hybrid design rule of a 20-40 % injector
 #   drop.
@@ -43,7 +43,7 @@
 # - Drag: Fig. 2 is a plot only. The table below is a component build-up for this airframe
 #   (not Aerolab): turbulent flat-plate skin friction 0.455 / (log10 Re)^2.58 (Re over the
 #   2.65 m length at 1.5 km, compressibility factor (1 + 0.144 M^2)^-0.65) on the body and
-#   fin wetted areas (147 S_ref), base drag 0.12 + 0.13 M^2 power-off and 60 % of it
+#   fin wetted areas (143 S_ref), base drag 0.12 + 0.13 M^2 power-off and 60 % of it
 #   power-on (the 48 mm nozzle exit covers 40 % of the base), a transonic wave-drag rise of
 #   0.25 at M 1.05, and 0.03 for the external ball-valve protuberance (III.A.2). Its shape is
 #   Fig. 2's (low-Mach skin-friction peak, transonic peak, power-off above power-on).
@@ -53,18 +53,25 @@
 # - Launch stand: vertical (the 1-DOF design assumption of II.C), guide wheels 3 ft apart in
 #   three sets (III.A.1): 1.8 m of guided travel. No wind (not reported).
 # - Parachutes (III.D): 48 in circular drogue, Cd 0.75 -> CdS = 0.75 pi (0.6096 m)^2 =
-#   0.876 m^2 (about 13 m/s at 8.6 kg); 86 in main, Cd 0.8 -> CdS = 0.8 pi (1.0922 m)^2 =
+#   0.876 m^2 (about 13 m/s at 8.45 kg); 86 in main, Cd 0.8 -> CdS = 0.8 pi (1.0922 m)^2 =
 #   3.0 m^2 (about 7 m/s; the paper's "roughly 5 m/s" would need Cd 1.5). In the real flight
 #   the main did not open (packing error); this scenario flies the nominal sequence.
 /**:
   ros__parameters:
-    step_s: 0.01          # bus period; FC accuracy targets hold at 0.01 (test_flights.py)
+    # Bus period 10 ms (graph speed). The FC accuracy targets hold at 10 ms; against 5 ms
+    # the Stanford apogee moves 0.5 %, but the feed-motor coupling (one step of lag each
+    # way) rings for ~0.5 s after ignition, which lifts the PEAK thrust and chamber
+    # pressure by ~8 % (2047 N / 39.0 bar against 1899 N / 36.4 bar at 5 ms): use the
+    # static-fire scenarios (5 ms) for motor peaks.
+    step_s: 0.01
     seed: 0
 
 sim_clock:
   ros__parameters:
     t_end_s: 600.0        # backstop; the run ends on the FC's LANDED event
     end_on_events: [LANDED]
+    stall_timeout_s: 60.0   # as the static fires: CoolProp's lazy import at the first
+                            # vapour-phase step can take 10-25 s wall on a loaded machine
 
 vehicle:
   ros__parameters:

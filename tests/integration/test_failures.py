@@ -9,7 +9,7 @@ import time
 from pathlib import Path
 
 import pytest
-from conftest import DATA, assert_no_orphans, cli, cli_popen, wait_for_node
+from conftest_graph import DATA, assert_no_orphans, cli, cli_popen, wait_for_node
 
 from hybrid_sitl import topics
 from hybrid_sitl.io import read_bag, recover, verify

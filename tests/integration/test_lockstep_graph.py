@@ -10,7 +10,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-from conftest import DATA, assert_no_orphans, cli
+from conftest_graph import DATA, assert_no_orphans, cli
 
 from hybrid_sitl import topics
 from hybrid_sitl.engine.batch import run_batch

@@ -7,7 +7,7 @@ import json
 from pathlib import Path
 
 import pytest
-from conftest import REPO, assert_no_orphans, cli
+from conftest_graph import REPO, assert_no_orphans, cli
 
 from hybrid_sitl import topics
 from hybrid_sitl.engine.batch import run_batch

@@ -6,16 +6,19 @@ input and assumption is written in the scenario files. 10 ms bus, seed 0. Measur
 (batch engine):
 
 Stanford 3 in (paper section V: apogee 2871 m AGL barometric, 2723 m integrated):
-- apogee (truth, vehicle event) 3020 m: +5.2 % of 2871 m (+10.9 % of 2723 m); tolerance
+- apogee (truth, vehicle event) 3032 m: +5.6 % of 2871 m (+11.3 % of 2723 m); tolerance
   15 %. Without the paper's drag factor beta = 2 (eq. 14) it would be ~3990 m (+39 %).
-- FC: APOGEE event 0.06 s after the true apogee (target 1 s); estimate within 0.01 % of
-  truth (target 2 %); MAIN_DEPLOYED 0.2 m from 457.2 m (target 40 m); landing 6.5 m/s
-  under drogue + main (analytic terminal speed within 3 %).
+- FC: APOGEE event 0.067 s after the true apogee (target 1 s); estimate 0.001 % from
+  truth (target 2 %); MAIN_DEPLOYED 0.17 m from 457.2 m (target 40 m); landing 6.25 m/s
+  under drogue + main (analytic terminal speed 6.26 m/s; tolerance 3 %).
 Phoenix-1A (HRPC section 4: predicted 6 km for the oxidiser load, flown 2.5 km with a
 damaged nozzle):
-- apogee about 5.2 km, -14 % of the 6 km prediction (tolerance here 20 %: the airframe's
+- apogee 5172 m, -13.8 % of the 6 km prediction (tolerance here 20 %: the airframe's
   diameter, drag and mass layout are assumptions; the 20.8 kg load is the static fire's).
-- FC targets as above (measured numbers in each test's docstring).
+- FC: APOGEE event 0.065 s after the true apogee; estimate 0.0004 % from truth;
+  MAIN_DEPLOYED 0.35 m from 457.2 m; landing 6.84 m/s (analytic 6.84 m/s), 2.37 km
+  downrange (85 deg rail, no wind).
+Run time: about 28 000 steps each, ~2 min wall each in the batch engine.
 """
 
 from __future__ import annotations
@@ -164,7 +167,7 @@ def test_run_plot_writes_pngs(tmp_path: Path) -> None:
 # ------------------------------------------------------------------ slow: the flights
 @pytest.mark.slow
 def test_stanford_apogee_within_15_percent() -> None:
-    """Stanford section V: 2871 m AGL (barometric). Ours 3020 m (truth), +5.2 %;
+    """Stanford section V: 2871 m AGL (barometric). Ours 3032 m (truth), +5.6 %;
     tolerance 15 % (VALIDATION.md)."""
     s = _flight(STANFORD).summary
     assert s["apogee_m"] == pytest.approx(STANFORD_APOGEE_BARO_M, rel=STANFORD_APOGEE_TOL)
@@ -173,7 +176,7 @@ def test_stanford_apogee_within_15_percent() -> None:
 @pytest.mark.slow
 def test_phoenix_apogee_near_the_prediction() -> None:
     """HRPC section 4: 6 km predicted for the oxidiser load (2.5 km flown with a damaged
-    nozzle). Ours about 5.2 km, -14 %; tolerance 20 % (assumed airframe, see the file)."""
+    nozzle). Ours 5172 m, -13.8 %; tolerance 20 % (assumed airframe, see the file)."""
     s = _flight(PHOENIX).summary
     assert s["apogee_m"] == pytest.approx(PHOENIX_PREDICTED_APOGEE_M, rel=PHOENIX_APOGEE_TOL)
     assert s["apogee_m"] > 2500.0 * 1.5       # far above the damaged-nozzle flight
@@ -196,9 +199,9 @@ def test_events_in_order_through_landed(path: Path) -> None:
 @pytest.mark.slow
 @pytest.mark.parametrize("path", FLIGHTS, ids=lambda p: p.stem)
 def test_fc_apogee_event_and_estimate(path: Path) -> None:
-    """APOGEE event within 1 s after... of the true apogee (vehicle event, interpolated in
-    the substep) and the FC's apogee estimate within 2 % of the true apogee. Measured:
-    Stanford 0.06 s, 0.01 %; Phoenix 0.07 s, 0.01 % (targets 1 s, 2 %)."""
+    """APOGEE event within 1 s of the true apogee (vehicle event, interpolated in the
+    substep) and the FC's apogee estimate within 2 % of the true apogee. Measured:
+    Stanford +0.067 s, 0.001 %; Phoenix +0.065 s, 0.0004 % (targets 1 s, 2 %)."""
     s = _flight(path).summary
     assert abs(_event_time(s, "APOGEE") - s["apogee_time_s"]) < 1.0
     assert s["fc_apogee_estimate_m"] == pytest.approx(s["apogee_m"], rel=0.02)
@@ -208,7 +211,8 @@ def test_fc_apogee_event_and_estimate(path: Path) -> None:
 @pytest.mark.parametrize("path", FLIGHTS, ids=lambda p: p.stem)
 def test_main_deployed_at_its_altitude(path: Path) -> None:
     """The FC's MAIN_DEPLOYED event at a true height within 40 m of
-    recovery.main_altitude_m (457.2 m both). Measured: Stanford 0.2 m, Phoenix 1 m off."""
+    recovery.main_altitude_m (457.2 m both). Measured: Stanford 457.03 m (0.17 m off),
+    Phoenix 456.85 m (0.35 m off)."""
     s = _flight(path).summary
     set_m = load_yaml(path)["flight_computer"]["recovery"]["main_altitude_m"]
     assert _event(s, "MAIN_DEPLOYED")["altitude_m"] == pytest.approx(set_m, abs=40.0)
@@ -220,8 +224,8 @@ def test_landing_speed_is_the_terminal_speed(path: Path) -> None:
     """Touchdown speed = sqrt(2 m g / (rho (CdS_drogue + CdS_main))) at the pad (both
     canopies stay attached), m the landing mass (last /vehicle/mass), rho US76 at the
     site, g inverse-square; within 3 % (the airframe's own drag and the residual swing are
-    left out) and under 10 m/s. Measured: Stanford 6.5 m/s (analytic 6.5), Phoenix 6.5 m/s
-    (analytic 6.5)."""
+    left out) and under 10 m/s. Measured: Stanford 6.25 m/s (analytic 6.26), Phoenix
+    6.84 m/s (analytic 6.84)."""
     res = _flight(path)
     sc = load_yaml(path)
     veh = sc["vehicle"]
@@ -240,12 +244,16 @@ def test_landing_speed_is_the_terminal_speed(path: Path) -> None:
 @pytest.mark.parametrize("path", FLIGHTS, ids=lambda p: p.stem)
 def test_vehicle_touchdown_event_agrees_with_the_summary(path: Path) -> None:
     """The vehicle's TOUCHDOWN event (/sim/events) precedes the FC's LANDED by less than
-    the FC's landed_hold_s + 1 s (2 s hold, default), and the recorded lift-off mass is the
-    paper's wet mass (10.8 kg, 95 kg; 0.02 kg)."""
+    the FC's landed_hold_s + 1 s (2 s hold, default); measured 1.53 s (Stanford), 1.55 s
+    (Phoenix). The recorded pad mass is the paper's wet mass (10.8 kg, 95 kg; 0.02 kg)."""
     res = _flight(path)
     touch = next(parse_detail(r.msg["detail"]) for r in res.records
                  if r.topic == topics.SIM_EVENTS and r.msg["name"] == "TOUCHDOWN")
     landed = _event_time(res.summary, "LANDED")
     assert 0.0 <= landed - touch["t_s"] < 3.0
-    first_mass = next(r.msg["mass_kg"] for r in res.records if r.topic == topics.MASS)
-    assert first_mass == pytest.approx(10.8 if path == STANFORD else 95.0, abs=0.02)
+    # The mass on the pad just before the valve opens (step 0 carries the dry mass only:
+    # the vehicle has not heard the feed and motor yet, lockstep's one-step delay).
+    t_valve = _event_time(res.summary, "VALVE_OPENED")
+    pad_mass = [r.msg["mass_kg"] for r in res.records
+                if r.topic == topics.MASS and 0.0 < r.t_ns * 1e-9 < t_valve][-1]
+    assert pad_mass == pytest.approx(10.8 if path == STANFORD else 95.0, abs=0.02)

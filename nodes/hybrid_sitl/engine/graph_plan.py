@@ -27,7 +27,9 @@ def plan(scenario: Mapping[str, Any], nodes: tuple[str, ...], *, record_topics: 
         cls = component_class(name, scenario.get(name, {}).get("component_class"))
         io[name] = (tuple(cls.subscribes), tuple(cls.publishes))
     published = {t for _, pubs in io.values() for t in pubs}
-    recorded = sorted(published | {topics.CLOCK_TOPIC, topics.STEP_DONE})
+    # Every topic of the contract, whoever publishes it: a user's node started with
+    # --participant (replacing ours) is recorded too.
+    recorded = sorted(topics.TOPICS)
     readers: dict[str, int] = {}
     for subs, _ in io.values():
         for t in subs:
@@ -43,9 +45,10 @@ def plan(scenario: Mapping[str, Any], nodes: tuple[str, ...], *, record_topics: 
             "publishers": {t: 1 for t in subs if t in published},
         }
     out_nodes[RECORDER] = {
-        "per_step_inputs": [t for t in recorded if topics.topic(t).kind == topics.PER_STEP],
+        "per_step_inputs": [t for t in recorded
+                            if topics.topic(t).kind == topics.PER_STEP and t in published],
         "subscribers": {},
-        "publishers": {t: 1 for t in recorded if t != topics.STEP_DONE},
+        "publishers": {t: 1 for t in recorded if t in published},
     }
     return {
         "participants": [*nodes, RECORDER],
