@@ -1,36 +1,35 @@
-"""Our vehicle against RocketPy 1.13 on one finned rocket with a thrust-curve motor.
+"""Our batch engine against RocketPy 1.13 on one finned rocket with a thrust-curve motor.
 
 Both fly the same vehicle: dry mass, CG and inertia, a 4-fin ogive rocket, the same Cd(Mach)
 tables (linear interpolation, end values held), the same thrust curve with the propellant
-mass falling as impulse / exhaust velocity (RocketPy's GenericMotor rule) as a solid
-cylinder, a 5 m rail at 85 deg, no wind, constant gravity 9.80665 m/s^2, the standard
-atmosphere, and RocketPy's Earth rotation (Coriolis) switched off as ours has none. Ours
-is driven in-process (the ``vehicle`` component alone, with a prescribed ``/motor/state``
-stream, built before the clock starts), so the comparison isolates the vehicle dynamics.
-Timing is best of three; RocketPy's includes building its Functions, ours building the
-component.
+mass falling as impulse / exhaust velocity (RocketPy's GenericMotor rule; our
+models/thrust_curve.py) as a solid cylinder, a 5 m rail at 85 deg, no wind, constant gravity
+9.80665 m/s^2, the standard atmosphere, and RocketPy's Earth rotation (Coriolis) switched off
+as ours has none. Ours is a real batch run (``hybrid_sitl.engine.batch.run_batch``) of the
+flight computer at 200 Hz (bus step 5 ms), the ``motor`` in ``thrust_curve`` mode and the
+``vehicle`` with its IMU, barometer and GPS feeding the FC: the FC counts down, fires the
+igniter, the motor lights 0.1 s later and the run ends at the vehicle's APOGEE event. Our
+times are counted from the motor's ignition. Timing is best of three; RocketPy's includes
+building its Functions, ours building the components (from the scenario dict) and the
+countdown on the pad (1.1 s of simulated time before ignition).
 
 Run: ``PYTHONPATH=nodes python bench/vs_rocketpy.py`` prints apogee, apogee time, maximum
-speed, both wall times and their ratio. ``tests/validation/test_rocketpy_crosscheck.py``
-imports this module for the same two flights.
+speed, rail-exit speed, both wall times and their ratio. ``tests/validation/
+test_rocketpy_crosscheck.py`` imports this module for the same two flights.
 """
 
 from __future__ import annotations
 
 import math
+import tempfile
 import time
 from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
 
 import numpy as np
 from hybrid_sitl import topics
-from hybrid_sitl.components.base import header
-from hybrid_sitl.components.vehicle import Vehicle, VehicleParams
-from hybrid_sitl.models.aero import AeroParams
-from hybrid_sitl.models.atmosphere import AtmosphereParams
-from hybrid_sitl.models.gravity import GravityParams
-from hybrid_sitl.models.mass_properties import MassParams
-from hybrid_sitl.models.rail import RailParams
-from hybrid_sitl.timebase import s_to_ns
+from hybrid_sitl.timebase import ns_to_s
 
 # --- the vehicle, once -----------------------------------------------------------------------
 BODY_LENGTH_M = 2.5
@@ -54,46 +53,6 @@ RAIL_M, ELEVATION_DEG, AZIMUTH_DEG = 5.0, 85.0, 30.0
 G0 = 9.80665
 
 
-def total_impulse_ns() -> float:
-    """Trapezoid integral of the piecewise-linear thrust curve (exact)."""
-    return float(np.trapezoid(THRUST_N, THRUST_T_S))
-
-
-def thrust_n(t_s: float) -> float:
-    """The thrust curve, linear between points, zero outside."""
-    return float(np.interp(t_s, THRUST_T_S, THRUST_N, left=0.0, right=0.0))
-
-
-def propellant_kg(t_s: float) -> float:
-    """m0 - I(t) / ve with ve = I_total / m0 (RocketPy GenericMotor's mass flow rule)."""
-    t = min(max(t_s, 0.0), THRUST_T_S[-1])
-    ts = [x for x in THRUST_T_S if x < t] + [t]
-    fs = [thrust_n(x) for x in ts]
-    impulse = float(np.trapezoid(fs, ts)) if len(ts) > 1 else 0.0
-    return PROPELLANT_KG * (1.0 - impulse / total_impulse_ns())
-
-
-def our_params(step_s: float = 0.005, substep_s: float = 0.005) -> VehicleParams:
-    """Our VehicleParams for the bench rocket (grain = the motor's propellant cylinder)."""
-    mass = MassParams(dry_mass_kg=DRY_MASS_KG, dry_cg_from_nose_m=DRY_CG_M,
-                      dry_ixx_kg_m2=DRY_I_AXIAL, dry_iyy_kg_m2=DRY_I_TRANS,
-                      dry_izz_kg_m2=DRY_I_TRANS, body_length_m=BODY_LENGTH_M,
-                      tank_top_from_nose_m=0.9, tank_inner_diameter_m=0.1, tank_length_m=0.6,
-                      grain_centre_from_nose_m=GRAIN_CENTRE_M,
-                      grain_outer_diameter_m=GRAIN_OD_M, grain_length_m=GRAIN_LENGTH_M)
-    aero = AeroParams(body_diameter_m=DIAMETER_M, body_length_m=BODY_LENGTH_M,
-                      nose_length_m=NOSE_LENGTH_M, nose_shape="ogive", fin_count=FIN["n"],
-                      fin_root_chord_m=FIN["root"], fin_tip_chord_m=FIN["tip"],
-                      fin_span_m=FIN["span"], fin_sweep_m=FIN["sweep"],
-                      fin_leading_edge_from_nose_m=FIN["le"], mach=MACH, cd_power_off=CD_OFF,
-                      cd_power_on=CD_ON)
-    return VehicleParams(mass=mass, aero=aero, mode="6dof", step_s=step_s, substep_s=substep_s,
-                         rail=RailParams(length_m=RAIL_M, elevation_deg=ELEVATION_DEG,
-                                         azimuth_deg=AZIMUTH_DEG),
-                         gravity=GravityParams(model="constant", g0_m_s2=G0),
-                         atmosphere=AtmosphereParams(model="us76"))
-
-
 @dataclass
 class Trajectory:
     """Samples of one flight: time, CG position/velocity (ENU) and the nose direction."""
@@ -109,53 +68,92 @@ class Trajectory:
     wall_s: float
 
 
+def curve_file(directory: Path) -> Path:
+    """The bench thrust curve as a CSV file (``time_s,thrust_n``) for the motor node."""
+    path = directory / "vs_rocketpy_curve.csv"
+    path.write_text("time_s,thrust_n\n" + "".join(
+        f"{t!r},{f!r}\n" for t, f in zip(THRUST_T_S, THRUST_N, strict=True)))
+    return path
+
+
+def scenario(curve: Path, step_s: float = 0.005, substep_s: float = 0.005,
+             t_end_s: float = 120.0) -> dict[str, Any]:
+    """The batch scenario: flight computer, thrust-curve motor and vehicle (with its IMU at
+    200 Hz, barometer and GPS feeding the FC), ending at the vehicle's APOGEE event."""
+    return {
+        "/**": {"step_s": step_s, "seed": 0},
+        "sim_clock": {"t_end_s": t_end_s, "end_on_events": ["APOGEE"]},
+        "flight_computer": {"countdown": {"arm_time_s": 0.5, "launch_time_s": 1.0}},
+        "motor": {"mode": "thrust_curve",
+                  "thrust_curve": {"file": str(curve), "propellant_mass_kg": PROPELLANT_KG}},
+        "vehicle": {
+            "mode": "6dof", "substep_s": substep_s,
+            "rail": {"length_m": RAIL_M, "elevation_deg": ELEVATION_DEG,
+                     "azimuth_deg": AZIMUTH_DEG},
+            "gravity": {"model": "constant", "g0_m_s2": G0},
+            "atmosphere": {"model": "us76"},
+            "mass": {"dry_mass_kg": DRY_MASS_KG, "dry_cg_from_nose_m": DRY_CG_M,
+                     "dry_ixx_kg_m2": DRY_I_AXIAL, "dry_iyy_kg_m2": DRY_I_TRANS,
+                     "dry_izz_kg_m2": DRY_I_TRANS, "body_length_m": BODY_LENGTH_M,
+                     "tank_top_from_nose_m": 0.9, "tank_inner_diameter_m": 0.1,
+                     "tank_length_m": 0.6, "grain_centre_from_nose_m": GRAIN_CENTRE_M,
+                     "grain_outer_diameter_m": GRAIN_OD_M, "grain_length_m": GRAIN_LENGTH_M},
+            "aero": {"body_diameter_m": DIAMETER_M, "body_length_m": BODY_LENGTH_M,
+                     "nose_length_m": NOSE_LENGTH_M, "nose_shape": "ogive",
+                     "fin_count": FIN["n"], "fin_root_chord_m": FIN["root"],
+                     "fin_tip_chord_m": FIN["tip"], "fin_span_m": FIN["span"],
+                     "fin_sweep_m": FIN["sweep"], "fin_leading_edge_from_nose_m": FIN["le"],
+                     "mach": list(MACH), "cd_power_off": list(CD_OFF),
+                     "cd_power_on": list(CD_ON)},
+            "imu": {"rate_hz": 200.0}, "baro": {"rate_hz": 50.0}, "gps": {"rate_hz": 10.0},
+        },
+    }
+
+
+def _detail(msg: dict[str, Any]) -> dict[str, float]:
+    return {k: float(v) for k, v in (x.split("=") for x in msg["detail"].split())}
+
+
 def run_ours(step_s: float = 0.005, substep_s: float = 0.005, t_end_s: float | None = None
              ) -> Trajectory:
-    """Fly the bench rocket with our vehicle component to apogee (or ``t_end_s``)."""
+    """Fly the bench rocket in a batch run (FC + thrust-curve motor + vehicle) to apogee
+    (or ``t_end_s`` after ignition); times are from the motor's ignition."""
+    from hybrid_sitl.engine.batch import run_batch
     from hybrid_sitl.models.rigid_body import quat_to_matrix
 
-    n_max = round((t_end_s or 120.0) / step_s) + 1
-    stream = [{topics.MOTOR_STATE: [{"header": header(s_to_ns(k * step_s)),
-                                     "thrust_n": thrust_n(k * step_s),
-                                     "grain_mass_kg": propellant_kg(k * step_s),
-                                     "port_diameter_m": 0.0}]}
-              for k in range(int(THRUST_T_S[-1] / step_s) + 2)]
-    coast = {topics.MOTOR_STATE: [{"header": header(0), "thrust_n": 0.0, "grain_mass_kg": 0.0,
-                                   "port_diameter_m": 0.0}]}
-    wall0 = time.perf_counter()
-    veh = Vehicle(our_params(step_s, substep_s))
-    inputs: dict[str, list[dict]] = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        curve = curve_file(Path(tmp))
+        sc = scenario(curve, step_s, substep_s)
+        if t_end_s is not None:
+            sc["sim_clock"] = {"t_end_s": t_end_s + 10.0, "end_on_events": []}
+        wall0 = time.perf_counter()
+        result = run_batch(sc)
+        wall = time.perf_counter() - wall0
+    ignition_ns = next(r.t_ns for r in result.records
+                       if r.topic == topics.MOTOR_STATE and r.msg["ignited"])
     ts, ps, vs, ns = [], [], [], []
-    apogee = (math.nan, math.nan)
-    rail_exit = math.nan
-    k = 0
-    while True:
-        t_ns = s_to_ns(k * step_s)
-        out = veh.step(t_ns, inputs)
-        t = k * step_s
-        inputs = stream[k] if k < len(stream) else coast
-        odom = out[topics.ODOM][0]
-        pose = odom["pose"]["pose"]
+    events: dict[str, dict[str, float]] = {}
+    for r in result.records:
+        if r.topic == topics.SIM_EVENTS:
+            events.setdefault(r.msg["name"], _detail(r.msg))
+        if r.topic != topics.ODOM or r.t_ns < ignition_ns:
+            continue
+        t = ns_to_s(r.t_ns - ignition_ns)
+        if t_end_s is not None and t > t_end_s + 1e-9:
+            break
+        pose, twist = r.msg["pose"]["pose"], r.msg["twist"]["twist"]["linear"]
         q = pose["orientation"]
+        rot = quat_to_matrix(np.array([q["w"], q["x"], q["y"], q["z"]]))
         ts.append(t)
         ps.append([pose["position"][a] for a in "xyz"])
-        vs.append(veh._velocity_enu().copy())
-        ns.append(quat_to_matrix(np.array([q["w"], q["x"], q["y"], q["z"]]))[:, 0])
-        done = False
-        for e in out[topics.SIM_EVENTS]:
-            kv = dict(x.split("=") for x in e["detail"].split())
-            if e["name"] == "APOGEE":
-                apogee = (float(kv["altitude_m"]), float(kv["t_s"]))
-                done = t_end_s is None
-            if e["name"] == "RAIL_EXIT":
-                rail_exit = float(kv["speed_m_s"])
-        if done or (t_end_s is not None and t >= t_end_s) or veh.landed or k >= n_max:
-            break
-        k += 1
-    wall = time.perf_counter() - wall0
+        vs.append(rot @ np.array([twist[a] for a in "xyz"]))
+        ns.append(rot[:, 0])
+    t_ig = ns_to_s(ignition_ns)
+    apogee = events.get("APOGEE", {"altitude_m": math.nan, "t_s": math.nan})
     v = np.array(vs)
-    return Trajectory(np.array(ts), np.array(ps), v, np.array(ns), apogee[0], apogee[1],
-                      float(np.max(np.linalg.norm(v, axis=1))), rail_exit, wall)
+    return Trajectory(np.array(ts), np.array(ps), v, np.array(ns), apogee["altitude_m"],
+                      apogee["t_s"] - t_ig, float(np.max(np.linalg.norm(v, axis=1))),
+                      events.get("RAIL_EXIT", {}).get("speed_m_s", math.nan), wall)
 
 
 def run_rocketpy(t_end_s: float | None = None, max_time_step_s: float = math.inf
@@ -207,7 +205,7 @@ def run_rocketpy(t_end_s: float | None = None, max_time_step_s: float = math.inf
 def main() -> None:
     """Fly both and print the comparison and the wall times (best of three each)."""
     rp = min((run_rocketpy() for _ in range(3)), key=lambda r: r.wall_s)
-    for step_s, substep_s in ((0.005, 0.005), (0.005, 0.001), (0.02, 0.02)):
+    for step_s, substep_s in ((0.005, 0.005), (0.005, 0.001)):
         ours = min((run_ours(step_s, substep_s) for _ in range(3)), key=lambda r: r.wall_s)
         print(f"\nbus step {step_s * 1e3:g} ms, RK4 substep {substep_s * 1e3:g} ms")
         print(f"{'':24s}{'RocketPy':>12s}{'ours':>12s}{'diff %':>9s}")

@@ -12,7 +12,7 @@
 # and kept identical, except where a flight needs otherwise (marked "FLIGHT:"):
 # - motor.default_ambient_pressure_pa is only used before the first /vehicle/environment
 #   message; kept as in the static fire.
-# - The static fire's stall_timeout_s (CoolProp's lazy import) is kept in sim_clock.
+# - sim_clock: the static fire's stall_timeout_s (20 s); the run ends on LANDED instead.
 #
 # Airframe (HRPC section 1): ogive nose with aluminium tip, drogue and main parachute bays,
 # flight-computer bay, four trapezoidal fins on the combustion chamber, a boat-tail and a
@@ -59,7 +59,10 @@ sim_clock:
   ros__parameters:
     t_end_s: 900.0       # backstop; the run ends on the FC's LANDED event
     end_on_events: [LANDED]
-    stall_timeout_s: 60.0   # as the static fire: CoolProp's lazy import at the vapour phase
+    # Wall time a node may take for one step before the run halts as stalled. CoolProp (the
+    # real-fluid tank) loads at start-up (tank_real.warm_up), so the default would do;
+    # 20 s leaves room for a heavily loaded machine (as the static fires).
+    stall_timeout_s: 20.0
 
 vehicle:
   ros__parameters:

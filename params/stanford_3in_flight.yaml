@@ -70,8 +70,10 @@ sim_clock:
   ros__parameters:
     t_end_s: 600.0        # backstop; the run ends on the FC's LANDED event
     end_on_events: [LANDED]
-    stall_timeout_s: 60.0   # as the static fires: CoolProp's lazy import at the first
-                            # vapour-phase step can take 10-25 s wall on a loaded machine
+    # Wall time a node may take for one step before the run halts as stalled. CoolProp (the
+    # real-fluid tank) loads at start-up (tank_real.warm_up), so the default would do;
+    # 20 s leaves room for a heavily loaded machine (as the static fires).
+    stall_timeout_s: 20.0
 
 vehicle:
   ros__parameters:

@@ -4,6 +4,7 @@
                     [--record PATH | --no-record] [--storage mcap|sqlite3]
                     [--summary-json FILE] [--without NODE]... [--participant NAME]...
     hybrid-sitl validate [CASE ...]
+    hybrid-sitl launch-file SCENARIO [--out FILE]     (for ros2 launch on a full install)
     hybrid-sitl bag info|verify|recover PATH
 
 Exit codes: 0 success, 1 run failure (a node died), 2 bad input, 3 stall,
@@ -47,11 +48,18 @@ def _parser() -> argparse.ArgumentParser:
                    help="leave one of our nodes out (e.g. replace flight_computer)")
     r.add_argument("--participant", action="append", default=[], metavar="NAME",
                    help="a user node that joins the lockstep")
+    r.add_argument("--manual", action="store_true",
+                   help="no automatic countdown: the flight computer waits for /fc/arm and "
+                        "/fc/launch (graph engine)")
     r.add_argument("--no-report", action="store_true", help="skip the plot")
     r.add_argument("--quiet", action="store_true", help="no node log lines")
     v = sub.add_parser("validate", help="run the papers' validation cases and print the table")
     v.add_argument("cases", nargs="*")
     v.add_argument("--out", type=Path, default=REPO / "reports" / "validation")
+    lf = sub.add_parser("launch-file", help="write the scenario as a ROS 2 YAML launch file")
+    lf.add_argument("scenario", type=Path)
+    lf.add_argument("--out", type=Path, help="default: SCENARIO.launch.yaml")
+    lf.add_argument("--bag", type=Path, help="bag the recorder creates (default bags/...)")
     b = sub.add_parser("bag", help="bag tools")
     b.add_argument("action", choices=("info", "verify", "recover"))
     b.add_argument("path", type=Path)
@@ -79,6 +87,11 @@ def cmd_run(args: argparse.Namespace) -> int:
         raise ScenarioError(f"--seed {args.seed}: must be a non-negative integer")
     scen = scenario_mod.load(args.scenario, seed=args.seed, t_end_s=args.t_end,
                              without=tuple(args.without))
+    if args.manual and args.engine == "batch":
+        raise ScenarioError("--manual: the batch engine has no services to wait for; "
+                            "use --engine graph")
+    if args.manual and "flight_computer" not in scen.nodes:
+        raise ScenarioError(f"{args.scenario}: --manual needs our flight_computer in the run")
     if args.record is not None and args.record.exists():
         raise ScenarioError(f"--record {args.record}: already exists; choose a new path")
     tmp_dir = None
@@ -130,7 +143,7 @@ def _run_graph(scen: Any, args: argparse.Namespace, bag: Path) -> tuple[dict | N
 
     run = GraphRun(scenario_path=scen.path, scenario=scen.data, nodes=scen.nodes, bag_path=bag,
                    storage=args.storage, seed=args.seed, t_end_s=args.t_end, rtf=args.rtf,
-                   participants=tuple(args.participant))
+                   participants=tuple(args.participant), manual=args.manual)
     log = (lambda _line: None) if args.quiet else None
     outcome = Launcher(run, log=log).execute()
     if outcome.exit_code != 0:
@@ -214,6 +227,18 @@ def cmd_bag(args: argparse.Namespace) -> int:
         raise ScenarioError(str(exc)) from None
 
 
+def cmd_launch_file(args: argparse.Namespace) -> int:
+    """``hybrid-sitl launch-file``."""
+    from hybrid_sitl import scenario as scenario_mod
+    from hybrid_sitl.engine.launch_file import write_launch_file
+
+    scen = scenario_mod.load(args.scenario)
+    out = args.out or args.scenario.with_suffix(".launch.yaml")
+    bag = args.bag or _default_bag(args.scenario)
+    print(write_launch_file(scen.path, scen.data, scen.nodes, out, bag))
+    return 0
+
+
 def cmd_validate(args: argparse.Namespace) -> int:
     """``hybrid-sitl validate``."""
     from hybrid_sitl.validation import run_validation
@@ -230,6 +255,8 @@ def main(argv: list[str] | None = None) -> int:
             return cmd_run(args)
         if args.command == "bag":
             return cmd_bag(args)
+        if args.command == "launch-file":
+            return cmd_launch_file(args)
         return cmd_validate(args)
     except ScenarioError as exc:
         print(f"hybrid-sitl: {exc}", file=sys.stderr)

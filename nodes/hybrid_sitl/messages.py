@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import os
 from collections.abc import Callable
-from functools import lru_cache
+from functools import cache, lru_cache
 from pathlib import Path
 from typing import Any
 
@@ -67,7 +67,11 @@ def _base(name: str) -> tuple[Callable[[Any], Any], Any]:
 
 
 def _field_fn(node: tuple[Any, Any]) -> tuple[Callable[[Any], Any], Callable[[], Any]]:
-    """(coerce(value), default()) for one field definition of rosbags' fielddefs."""
+    """(coerce(value), default()) for one field definition of rosbags' fielddefs.
+
+    Nested messages coerce with their own canonicaliser directly and sequences with
+    ``map``: the batch engine canonicalises every message, so the call depth counts.
+    """
     kind, spec = node
     kind = int(kind)
     if kind == 1:  # BASE
@@ -76,27 +80,47 @@ def _field_fn(node: tuple[Any, Any]) -> tuple[Callable[[Any], Any], Callable[[],
     if kind == 2:  # NAME (nested message)
         if spec in TIME_TYPES:
             return int, lambda: 0
-        return (lambda v, t=spec: canonical(t, v)), (lambda t=spec: canonical(t, {}))
+        return _nested(spec), (lambda t=spec: canonical(t, {}))
     sub, size = spec
     sub_fn, sub_dflt = _field_fn(sub)
     if kind == 3:  # ARRAY of fixed size
-        return (lambda v: [sub_fn(x) for x in v]), (lambda: [sub_dflt() for _ in range(size)])
-    return (lambda v: [sub_fn(x) for x in v]), list  # SEQUENCE
+        return (lambda v: list(map(sub_fn, v))), (lambda: [sub_dflt() for _ in range(size)])
+    return (lambda v: list(map(sub_fn, v))), list  # SEQUENCE
 
 
-@lru_cache(maxsize=None)
+def _nested(typename: str) -> Callable[[Any], Any]:
+    """Coerce a nested message: its canonicaliser, looked up once on first use."""
+    cell: list[Callable[[dict[str, Any]], dict[str, Any]]] = []
+
+    def coerce(v: Any) -> dict[str, Any]:
+        if not cell:
+            cell.append(_canonicaliser(typename))
+        return cell[0](v)
+
+    return coerce
+
+
+@cache
 def _canonicaliser(typename: str) -> Callable[[dict[str, Any]], dict[str, Any]]:
+    """The canonicaliser of one type: a function compiled once from the field plan, one
+    dict display with one ``coerce(msg[name]) if name in msg else default()`` per field
+    (a loop over the plan costs twice as much; the batch engine runs this on every
+    message)."""
     fields = typestore().fielddefs[typename][1]
     plan = [(name, *_field_fn(node)) for name, node in fields]
-    known = {name for name, *_ in plan}
-
-    def run(msg: dict[str, Any]) -> dict[str, Any]:
-        extra = set(msg) - known
-        if extra:
-            raise KeyError(f"{typename} has no field(s) {sorted(extra)}")
-        return {name: (fn(msg[name]) if name in msg else dflt()) for name, fn, dflt in plan}
-
-    return run
+    known = frozenset(name for name, *_ in plan)
+    env: dict[str, Any] = {"known": known, "typename": typename}
+    items = []
+    for j, (name, fn, dflt) in enumerate(plan):
+        env[f"f{j}"], env[f"d{j}"] = fn, dflt
+        items.append(f"        {name!r}: f{j}(msg[{name!r}]) if {name!r} in msg else d{j}(),")
+    src = "\n".join([
+        "def run(msg):",
+        "    if not known.issuperset(msg):",
+        "        raise KeyError(f'{typename} has no field(s) {sorted(set(msg) - known)}')",
+        "    return {", *items, "    }"])
+    exec(compile(src, f"<canonical {typename}>", "exec"), env)  # noqa: S102 - our own source
+    return env["run"]
 
 
 def canonical(typename: str, msg: dict[str, Any]) -> dict[str, Any]:

@@ -223,7 +223,10 @@ class _FastAero:
         i = bisect.bisect_right(xs, x) - 1
         f = (x - xs[i]) / (xs[i + 1] - xs[i])
         a, b = ys[i], ys[i + 1]
-        if isinstance(a, tuple):
+        if type(a) is tuple:
+            if len(a) == 3:   # the Barrowman sums: written out (a generator costs more)
+                return (a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1]),
+                        a[2] + f * (b[2] - a[2]))
             return tuple(u + f * (w - u) for u, w in zip(a, b, strict=True))
         return a + f * (b - a)
 
@@ -399,6 +402,8 @@ class Vehicle(Component):
         self._sensor_msgs: dict[str, list[dict[str, Any]]] = {
             topics.IMU: [], topics.BARO: [], topics.GPS: []}
         self._accel_enu = np.zeros(3)
+        self._truth_memo: tuple[Any, ...] | None = None
+        self._any_deployed = False
 
     def _warn_if_unstable(self) -> None:
         """Unstable vehicles may fly (warn); the static margin uses the dry CG at Mach 0."""
@@ -438,6 +443,17 @@ class Vehicle(Component):
             h.body = rb.BodyMass(ms.mass_kg, inertia + 1e-9 * np.eye(3))
         h.oxidiser_kg = max(liquid, 0.0) + max(vapour, 0.0)
         h.fuel_kg = max(grain, 0.0)
+        inertia = ms.inertia_flu_kg_m2
+        # /vehicle/mass without its header: changes only here, published every step
+        self._mass_fields = {
+            "mass_kg": ms.mass_kg, "propellant_mass_kg": ms.propellant_mass_kg,
+            "oxidiser_mass_kg": h.oxidiser_kg, "fuel_mass_kg": h.fuel_kg,
+            "cg_from_nose_m": ms.cg_from_nose_m,
+            "ixx_kg_m2": float(inertia[0, 0]), "iyy_kg_m2": float(inertia[1, 1]),
+            "izz_kg_m2": float(inertia[2, 2]), "ixy_kg_m2": float(inertia[0, 1]),
+            "ixz_kg_m2": float(inertia[0, 2]), "iyz_kg_m2": float(inertia[1, 2]),
+            "liquid_column_length_m": ms.liquid_column_length_m,
+        }
 
     def _apply_inputs(self, inputs: Inputs) -> None:
         feed = _last(inputs, topics.FEED_STATE)
@@ -478,6 +494,7 @@ class Vehicle(Component):
         if chute is None or chute.deployed or self.landed:
             return
         chute.deploy(t_s)
+        self._any_deployed = True
         name = "DROGUE_DEPLOYED" if stage == DROGUE else "MAIN_DEPLOYED"
         self._event(name, t_s, self._height(), self._speed())
 
@@ -535,23 +552,30 @@ class Vehicle(Component):
         return AtmosphereState(0.0, 0.0, top.temperature_k, top.speed_of_sound_m_s)
 
     def _chute_area_m2(self, t_s: float) -> float:
-        return sum(c.drag_area_m2(t_s) for c in self._chutes.values() if c is not None)
+        return sum(c.drag_area_m2(t_s) for c in self._chutes.values()
+                   if c is not None and c.deployed)
 
     def _wind_enu(self, t_s: float, z: float) -> np.ndarray:
         if self._calm or self.params.mode != "6dof":
             return _ZERO3
         return self._wind.velocity_enu(t_s, max(z, 0.0))
 
-    def _force_moment(self, t_s: float, s: Any) -> tuple[np.ndarray, np.ndarray]:
+    def _force_moment(self, t_s: float, s: Any) -> tuple[tuple[float, float, float],
+                                                        tuple[float, float, float]]:
         """Total force (ENU) and moment about the CG (FLU), in floats (the hot path)."""
         p = self.params
         h = self.held
         m = h.body.mass_kg
-        z = self._height(s)
+        six_dof = type(s) is rb.RigidBodyState
+        if six_dof:
+            vx, vy, vz = s.velocity_enu_m_s.tolist()
+            z = s.position_enu_m.tolist()[2]
+        else:
+            z = self._height(s)
+            vx, vy, vz = self._velocity_enu(s).tolist()
         rho, sound, _ = self._fast_air.at(z)
         g = gravity_m_s2(p.gravity, p.atmosphere.launch_altitude_m + z)
         r00, r01, r02, r10, r11, r12, r20, r21, r22 = _rot(self._attitude(s))
-        vx, vy, vz = self._velocity_enu(s).tolist()
         if not (self._calm or p.mode != "6dof"):
             wx_, wy_, wz_ = self._wind.velocity_enu(t_s, max(z, 0.0)).tolist()
             vx, vy, vz = vx - wx_, vy - wy_, vz - wz_
@@ -561,7 +585,7 @@ class Vehicle(Component):
             bx = r00 * vx + r10 * vy + r20 * vz
             by = r01 * vx + r11 * vy + r21 * vz
             bz = r02 * vx + r12 * vy + r22 * vz
-            ox, oy, oz = self._omega(s).tolist()
+            ox, oy, oz = s.omega_flu_rad_s.tolist() if six_dof else self._omega(s).tolist()
             ax, ay, az, amx, amy, amz = self._aero.loads(
                 bx, by, bz, ox, oy, oz, rho, sound, h.mass.cg_from_nose_m, h.thrust_n > 0.0)
             fx, fy, fz = fx + ax, fy + ay, fz + az
@@ -570,11 +594,11 @@ class Vehicle(Component):
         ex = r00 * fx + r01 * fy + r02 * fz
         ey = r10 * fx + r11 * fy + r12 * fz
         ez = r20 * fx + r21 * fy + r22 * fz - m * g
-        cds = self._chute_area_m2(t_s)
+        cds = self._chute_area_m2(t_s) if self._any_deployed else 0.0
         if cds > 0.0:
             k = 0.5 * rho * cds * math.sqrt(vx * vx + vy * vy + vz * vz)
             ex, ey, ez = ex - k * vx, ey - k * vy, ez - k * vz
-        return np.array([ex, ey, ez]), np.array([mx, my, mz])
+        return (ex, ey, ez), (mx, my, mz)
 
     def _observe(self, t_s: float, s: Any) -> dict[str, Any]:
         """Air, wind and aero quantities at a state (for the published messages)."""
@@ -606,13 +630,14 @@ class Vehicle(Component):
         if isinstance(s, rb.AttitudeState):
             return rb.attitude_derivative(t_s, s, moment, body)
         if self.on_rail:
-            return rail.constrained_rate(s, force, body.mass_kg, self._rail_dir)
+            return rail.constrained_rate(s, np.array(force), body.mass_kg, self._rail_dir)
         return rb.derivative(t_s, s, force, moment, body)
 
     # --- stepping ------------------------------------------------------------------------
 
     def step(self, t_ns: int, inputs: Inputs) -> Outputs:
         self._events = []
+        self._truth_memo = None   # the held inputs change below
         for msgs in self._sensor_msgs.values():
             msgs.clear()
         self._apply_inputs(inputs)
@@ -704,11 +729,7 @@ class Vehicle(Component):
         if not due:
             return
         t_s = ns_to_s(t_ns)
-        if self.landed:
-            accel = np.zeros(3)
-        else:
-            accel = self._velocity_rate(t_s, s)
-        info = self._observe(t_s, s)
+        accel, info = self._truth(t_s, s)
         if self._imu is not None:
             f = rb.rotate_to_body(self._attitude(s), accel + np.array([0, 0, info["g"]]))
             self._sensor_msgs[topics.IMU] += self._imu.samples(
@@ -719,6 +740,17 @@ class Vehicle(Component):
         if self._gps is not None:
             self._sensor_msgs[topics.GPS] += self._gps.samples(
                 t_ns, position_enu_m=self._position_enu(s))
+
+    def _truth(self, t_s: float, s: Any) -> tuple[np.ndarray, dict[str, Any]]:
+        """Acceleration (ENU) and ``_observe`` at a state, computed once per (time, state)
+        within a step: the sensors sampled at the step's end and the outputs share them."""
+        memo = self._truth_memo
+        if memo is not None and memo[0] == t_s and memo[1] is s:
+            return memo[2], memo[3]
+        accel = np.zeros(3) if self.landed else self._velocity_rate(t_s, s)
+        info = self._observe(t_s, s)
+        self._truth_memo = (t_s, s, accel, info)
+        return accel, info
 
     def _velocity_rate(self, t_s: float, s: Any) -> np.ndarray:
         rate = self._rate(t_s, s)
@@ -731,8 +763,7 @@ class Vehicle(Component):
     def _outputs(self, t_ns: int) -> Outputs:
         s = self.state
         t_s = ns_to_s(t_ns)
-        info = self._observe(t_s, s)
-        accel = np.zeros(3) if self.landed else self._velocity_rate(t_s, s)
+        accel, info = self._truth(t_s, s)
         q = self._attitude(s)
         r = info["rotation"]
         v = self._velocity_enu(s)
@@ -752,17 +783,7 @@ class Vehicle(Component):
             "twist": {"twist": {"linear": _vec(r.T @ v), "angular": _vec(self._omega(s))},
                       "covariance": [0.0] * 36},
         }
-        inertia = ms.inertia_flu_kg_m2
-        mass_msg = {
-            "header": header(t_ns, "base_link"),
-            "mass_kg": ms.mass_kg, "propellant_mass_kg": ms.propellant_mass_kg,
-            "oxidiser_mass_kg": h.oxidiser_kg, "fuel_mass_kg": h.fuel_kg,
-            "cg_from_nose_m": ms.cg_from_nose_m,
-            "ixx_kg_m2": float(inertia[0, 0]), "iyy_kg_m2": float(inertia[1, 1]),
-            "izz_kg_m2": float(inertia[2, 2]), "ixy_kg_m2": float(inertia[0, 1]),
-            "ixz_kg_m2": float(inertia[0, 2]), "iyz_kg_m2": float(inertia[1, 2]),
-            "liquid_column_length_m": ms.liquid_column_length_m,
-        }
+        mass_msg = {"header": header(t_ns, "base_link"), **self._mass_fields}
         mach = airspeed / air.speed_of_sound_m_s
         env = {
             "header": header(t_ns, "world"),

@@ -84,23 +84,29 @@ def run_batch(scenario: Mapping[str, Any], *, seed: int | None = None,
     conductor = Conductor(run, clock)
     records: list[Record] = []
     previous: dict[str, list[dict[str, Any]]] = {}
+    # per component: its published topics with their types, looked up once
+    plan = [(comp, comp.subscribes, [(name, topics.topic(name).type) for name in comp.publishes],
+             f"/{comp.name}") for comp in comps]
     wall0 = time.perf_counter()
     step = 0
     while True:
         t_ns = conductor.time_ns(step)
         records.append(Record(topics.CLOCK_TOPIC, t_ns, {"clock": t_ns}))
         current: dict[str, list[dict[str, Any]]] = defaultdict(list)
-        for comp in comps:
-            inputs = {name: previous.get(name, []) for name in comp.subscribes}
+        for comp, subscribes, publishes, node in plan:
+            inputs = {name: previous.get(name, []) for name in subscribes}
             outputs = comp.step(t_ns, inputs)
-            for name in comp.publishes:
-                typename = topics.topic(name).type
-                for raw in outputs.get(name, ()):
+            for name, typename in publishes:
+                raws = outputs.get(name)
+                if not raws:
+                    continue
+                msgs = current[name]
+                for raw in raws:
                     msg = canonical(typename, raw)   # what the graph's ROS round trip gives
-                    current[name].append(msg)
+                    msgs.append(msg)
                     records.append(Record(name, t_ns, msg))
             records.append(Record(topics.STEP_DONE, t_ns, {
-                "header": header(t_ns), "node": f"/{comp.name}", "step": step}))
+                "header": header(t_ns), "node": node, "step": step}))
         conductor.observe_events(step, (m["name"] for name in EVENT_TOPICS
                                         for m in current.get(name, ())))
         if progress is not None and step % 200 == 0:

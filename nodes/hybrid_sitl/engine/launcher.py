@@ -45,6 +45,7 @@ class GraphRun:
     t_end_s: float | None = None
     rtf: float | None = None
     participants: tuple[str, ...] = ()
+    manual: bool = False     # flight computer waits for its services instead of a countdown
     extra_args: dict[str, list[str]] = field(default_factory=dict)
 
 
@@ -118,6 +119,8 @@ class Launcher:
                                               "storage": run.storage}}}
         if clock:
             out[CLOCK_NODE] = {"ros__parameters": clock}
+        if run.manual:
+            out["flight_computer"] = {"ros__parameters": {"countdown": {"manual": True}}}
         if run.seed is not None:   # beat a node-specific seed in the scenario too
             for name in run.nodes:
                 out.setdefault(name, {"ros__parameters": {}})["ros__parameters"]["seed"] = \

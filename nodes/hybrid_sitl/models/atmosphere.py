@@ -38,12 +38,11 @@ density and pressure aloft change consistently.
 
 from __future__ import annotations
 
+import bisect
 import math
 from dataclasses import dataclass
 from functools import lru_cache
 from typing import Literal
-
-import numpy as np
 
 from hybrid_sitl.models.errors import ParameterError, require, require_range
 
@@ -84,7 +83,7 @@ class AtmosphereTable:
         require(self.base_geopotential_m[0] == 0.0, "base_geopotential_m",
                 self.base_geopotential_m, "must start at 0")
         require(all(b > a for a, b in zip(self.base_geopotential_m,
-                                           self.base_geopotential_m[1:])),
+                                           self.base_geopotential_m[1:], strict=False)),
                 "base_geopotential_m", self.base_geopotential_m, "must be strictly increasing")
         for name in ("sea_level_temperature_k", "sea_level_pressure_pa", "gas_constant_j_kg_k",
                      "g0_m_s2", "earth_radius_m", "gamma"):
@@ -171,6 +170,26 @@ def _layer_bases(table: AtmosphereTable, temperature_offset_k: float
     return tuple(temps), tuple(press)
 
 
+_BASES_BY_ID: dict[tuple[int, float], tuple[AtmosphereTable, tuple[tuple[float, ...],
+                                                                tuple[float, ...]]]] = {}
+
+
+def _bases_of(table: AtmosphereTable, temperature_offset_k: float
+              ) -> tuple[tuple[float, ...], tuple[float, ...]]:
+    """``_layer_bases`` looked up by the table's identity (hashing the frozen table on
+    every call costs more than the layer arithmetic); the stored table is compared by
+    identity, so a new table with a recycled id is recomputed."""
+    key = (id(table), temperature_offset_k)
+    hit = _BASES_BY_ID.get(key)
+    if hit is not None and hit[0] is table:
+        return hit[1]
+    bases = _layer_bases(table, temperature_offset_k)
+    if len(_BASES_BY_ID) > 256:
+        _BASES_BY_ID.clear()
+    _BASES_BY_ID[key] = (table, bases)
+    return bases
+
+
 def _in_layer(table: AtmosphereTable, t_base_k: float, p_base_pa: float, lapse_k_per_m: float,
               dh_m: float) -> tuple[float, float]:
     g_over_r = table.g0_m_s2 / table.gas_constant_j_kg_k
@@ -191,8 +210,8 @@ def layered_atmosphere(table: AtmosphereTable, geometric_altitude_m: float,
         raise ParameterError("geometric_altitude_m", z,
                              f"must be in [{MIN_ALTITUDE_M:g}, {MAX_ALTITUDE_M:g}]")
     h = geopotential_altitude_m(z, table.earth_radius_m)
-    temps, press = _layer_bases(table, float(temperature_offset_k))
-    i = max(int(np.searchsorted(table.base_geopotential_m, h, side="right")) - 1, 0)
+    temps, press = _bases_of(table, float(temperature_offset_k))
+    i = max(bisect.bisect_right(table.base_geopotential_m, h) - 1, 0)
     t, p = _in_layer(table, temps[i], press[i], table.lapse_k_per_m[i],
                      h - table.base_geopotential_m[i])
     r = table.gas_constant_j_kg_k

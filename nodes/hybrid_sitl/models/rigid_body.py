@@ -162,36 +162,36 @@ class BodyMass:
 
 @dataclass(frozen=True, slots=True)
 class RigidBodyState:
-    """Position and velocity of the CG in the world, attitude and body rates."""
+    """Position and velocity of the CG in the world, attitude and body rates.
+
+    The four fields are views of one 13-vector (position, velocity, attitude, body rates),
+    so that ``advanced`` is one numpy operation instead of eight (the integrator's hot path).
+    """
 
     position_enu_m: np.ndarray
     velocity_enu_m_s: np.ndarray
     attitude_wxyz: np.ndarray
     omega_flu_rad_s: np.ndarray
+    packed: np.ndarray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "position_enu_m", _vec3("position_enu_m",
-                                                         self.position_enu_m))
-        object.__setattr__(self, "velocity_enu_m_s", _vec3("velocity_enu_m_s",
-                                                           self.velocity_enu_m_s))
-        object.__setattr__(self, "omega_flu_rad_s", _vec3("omega_flu_rad_s",
-                                                          self.omega_flu_rad_s))
+        p = _vec3("position_enu_m", self.position_enu_m)
+        v = _vec3("velocity_enu_m_s", self.velocity_enu_m_s)
+        w = _vec3("omega_flu_rad_s", self.omega_flu_rad_s)
         q = np.asarray(self.attitude_wxyz, dtype=float)
         require(q.shape == (4,) and bool(np.all(np.isfinite(q))) and float(q @ q) > 0.0,
                 "attitude_wxyz", self.attitude_wxyz, "must be a non-zero quaternion (w,x,y,z)")
-        object.__setattr__(self, "attitude_wxyz", q)
+        _set_packed(self, np.concatenate([p, v, q, w]))
 
     def advanced(self, rate: RigidBodyRate, dt_s: float) -> RigidBodyState:
         """``self + dt_s * rate`` (quaternion not re-normalised)."""
-        return _fast_state(self.position_enu_m + dt_s * rate.velocity_enu_m_s,
-                           self.velocity_enu_m_s + dt_s * rate.acceleration_enu_m_s2,
-                           self.attitude_wxyz + dt_s * rate.attitude_rate_wxyz_per_s,
-                           self.omega_flu_rad_s + dt_s * rate.angular_acceleration_flu_rad_s2)
+        return _fast_state(self.packed + dt_s * rate.packed)
 
     def projected(self) -> RigidBodyState:
         """The same state with a unit quaternion."""
-        return _fast_state(self.position_enu_m, self.velocity_enu_m_s,
-                           _normalised(self.attitude_wxyz), self.omega_flu_rad_s)
+        y = self.packed.copy()
+        y[6:10] = _normalised(self.attitude_wxyz)
+        return _fast_state(y)
 
     def rotation(self) -> np.ndarray:
         """R(q): body (FLU) -> world (ENU)."""
@@ -202,67 +202,106 @@ class RigidBodyState:
         return self.rotation()[:, 0]
 
 
-def _fast_state(p: np.ndarray, v: np.ndarray, q: np.ndarray, w: np.ndarray) -> RigidBodyState:
-    """Construct without validation (inside the integrator the arrays are known good)."""
+def _set_packed(obj: RigidBodyState | RigidBodyRate, y: np.ndarray) -> None:
+    """Set the four 3/4/4/3 fields of a state or rate as views of the 13-vector ``y``."""
+    names = obj.__dataclass_fields__
+    a, b, c, d = (n for n in names if n != "packed")
+    object.__setattr__(obj, "packed", y)
+    object.__setattr__(obj, a, y[0:3])
+    object.__setattr__(obj, b, y[3:6])
+    object.__setattr__(obj, c, y[6:10])
+    object.__setattr__(obj, d, y[10:13])
+
+
+def _fast_state(y: np.ndarray) -> RigidBodyState:
+    """Construct from a 13-vector without validation (inside the integrator it is good)."""
     s = object.__new__(RigidBodyState)
-    object.__setattr__(s, "position_enu_m", p)
-    object.__setattr__(s, "velocity_enu_m_s", v)
-    object.__setattr__(s, "attitude_wxyz", q)
-    object.__setattr__(s, "omega_flu_rad_s", w)
+    object.__setattr__(s, "packed", y)
+    object.__setattr__(s, "position_enu_m", y[0:3])
+    object.__setattr__(s, "velocity_enu_m_s", y[3:6])
+    object.__setattr__(s, "attitude_wxyz", y[6:10])
+    object.__setattr__(s, "omega_flu_rad_s", y[10:13])
     return s
 
 
 @dataclass(frozen=True, slots=True)
 class RigidBodyRate:
-    """Time derivative of :class:`RigidBodyState`, field by field."""
+    """Time derivative of :class:`RigidBodyState`, field by field (views of one 13-vector,
+    as the state)."""
 
     velocity_enu_m_s: np.ndarray
     acceleration_enu_m_s2: np.ndarray
     attitude_rate_wxyz_per_s: np.ndarray
     angular_acceleration_flu_rad_s2: np.ndarray
+    packed: np.ndarray = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        _set_packed(self, np.concatenate([
+            np.asarray(self.velocity_enu_m_s, float),
+            np.asarray(self.acceleration_enu_m_s2, float),
+            np.asarray(self.attitude_rate_wxyz_per_s, float),
+            np.asarray(self.angular_acceleration_flu_rad_s2, float)]))
+
+
+def _fast_rate(y: np.ndarray) -> RigidBodyRate:
+    r = object.__new__(RigidBodyRate)
+    object.__setattr__(r, "packed", y)
+    object.__setattr__(r, "velocity_enu_m_s", y[0:3])
+    object.__setattr__(r, "acceleration_enu_m_s2", y[3:6])
+    object.__setattr__(r, "attitude_rate_wxyz_per_s", y[6:10])
+    object.__setattr__(r, "angular_acceleration_flu_rad_s2", y[10:13])
+    return r
 
 
 def angular_acceleration(omega_flu_rad_s: np.ndarray, moment_flu_nm: np.ndarray,
                          mass: BodyMass) -> np.ndarray:
-    """Euler's equations I w' = M - w x (I w) (USU eq. 2.7) solved for w'.
+    """Euler's equations I w' = M - w x (I w) (USU eq. 2.7) solved for w'."""
+    return np.array(_angular_acceleration(tuple(map(float, omega_flu_rad_s)),
+                                          tuple(map(float, moment_flu_nm)), mass))
 
-    Written out in floats: numpy's cross and matmul cost more than the arithmetic on 3x3.
-    """
-    wx, wy, wz = omega_flu_rad_s.tolist()
-    mx, my, mz = moment_flu_nm.tolist()
+
+def _angular_acceleration(w: tuple[float, ...] | list[float], m: tuple[float, ...],
+                          mass: BodyMass) -> tuple[float, float, float]:
+    """USU eq. 2.7 written out in floats: numpy's cross and matmul on 3x3 cost more than
+    the arithmetic."""
+    wx, wy, wz = w
+    mx, my, mz = m
     (a, b, c), (d, e, f), (g, h, i) = mass.inertia_rows
     hx, hy, hz = a * wx + b * wy + c * wz, d * wx + e * wy + f * wz, g * wx + h * wy + i * wz
     rx = mx - (wy * hz - wz * hy)
     ry = my - (wz * hx - wx * hz)
     rz = mz - (wx * hy - wy * hx)
     (a, b, c), (d, e, f), (g, h, i) = mass.inverse_rows
-    return np.array([a * rx + b * ry + c * rz, d * rx + e * ry + f * rz,
-                     g * rx + h * ry + i * rz])
+    return (a * rx + b * ry + c * rz, d * rx + e * ry + f * rz, g * rx + h * ry + i * rz)
 
 
 def quaternion_rate(q: np.ndarray, omega_flu_rad_s: np.ndarray) -> np.ndarray:
     """dq/dt = 1/2 q (x) (0, w) for body rates w (USU eq. 2.9 in Hamilton form)."""
-    wx, wy, wz = omega_flu_rad_s.tolist()
-    qw, qx, qy, qz = q.tolist()
-    return np.array([
-        -0.5 * (qx * wx + qy * wy + qz * wz),
-        0.5 * (qw * wx + qy * wz - qz * wy),
-        0.5 * (qw * wy - qx * wz + qz * wx),
-        0.5 * (qw * wz + qx * wy - qy * wx),
-    ])
+    return np.array(_quaternion_rate(tuple(map(float, q)), tuple(map(float, omega_flu_rad_s))))
 
 
-def derivative(t_s: float, state: RigidBodyState, force_enu_n: np.ndarray,
-               moment_flu_nm: np.ndarray, mass: BodyMass) -> RigidBodyRate:
-    """6-DOF rates for the total force (world) and moment about the CG (body)."""
+def _quaternion_rate(q: tuple[float, ...] | list[float], w: tuple[float, ...] | list[float]
+                     ) -> tuple[float, float, float, float]:
+    qw, qx, qy, qz = q
+    wx, wy, wz = w
+    return (-0.5 * (qx * wx + qy * wy + qz * wz),
+            0.5 * (qw * wx + qy * wz - qz * wy),
+            0.5 * (qw * wy - qx * wz + qz * wx),
+            0.5 * (qw * wz + qx * wy - qy * wx))
+
+
+def derivative(t_s: float, state: RigidBodyState, force_enu_n: np.ndarray | tuple,
+               moment_flu_nm: np.ndarray | tuple, mass: BodyMass) -> RigidBodyRate:
+    """6-DOF rates for the total force (world) and moment about the CG (body); force and
+    moment are any 3-sequences of floats."""
     del t_s
-    return RigidBodyRate(
-        velocity_enu_m_s=state.velocity_enu_m_s,
-        acceleration_enu_m_s2=force_enu_n / mass.mass_kg,
-        attitude_rate_wxyz_per_s=quaternion_rate(state.attitude_wxyz, state.omega_flu_rad_s),
-        angular_acceleration_flu_rad_s2=angular_acceleration(state.omega_flu_rad_s,
-                                                             moment_flu_nm, mass),
-    )
+    y = state.packed.tolist()
+    fx, fy, fz = force_enu_n
+    m = mass.mass_kg
+    w = y[10:13]
+    return _fast_rate(np.array([
+        *y[3:6], fx / m, fy / m, fz / m, *_quaternion_rate(y[6:10], w),
+        *_angular_acceleration(w, tuple(moment_flu_nm), mass)]))
 
 
 def kinetic_energy_j(state: RigidBodyState, mass: BodyMass) -> float:

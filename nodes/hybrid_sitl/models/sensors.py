@@ -72,7 +72,12 @@ def _vec(v: np.ndarray) -> dict[str, float]:
     return {"x": float(v[0]), "y": float(v[1]), "z": float(v[2])}
 
 
-def _diag9(variances: np.ndarray) -> list[float]:
+def _floats3(v: Any) -> list[float]:
+    """Three floats from a 3-vector (numpy array or sequence)."""
+    return v.tolist() if isinstance(v, np.ndarray) else [float(x) for x in v]
+
+
+def _diag9(variances: Any) -> list[float]:
     out = [0.0] * 9
     out[0], out[4], out[8] = (float(x) for x in variances)
     return out
@@ -130,13 +135,27 @@ class Imu(_Scheduled):
         self.params = params
         self._rng = rng
         p = params
-        self.accel_bias_m_s2 = p.accel_bias_std_m_s2 * rng.standard_normal(3)
-        self.gyro_bias_rad_s = p.gyro_bias_std_rad_s * rng.standard_normal(3)
+        # biases as float lists: the per-sample update is scalar arithmetic (numpy on
+        # 3-vectors costs more than the arithmetic)
+        self._accel_bias = (p.accel_bias_std_m_s2 * rng.standard_normal(3)).tolist()
+        self._gyro_bias = (p.gyro_bias_std_rad_s * rng.standard_normal(3)).tolist()
         sqrt_rate = math.sqrt(p.rate_hz)
         self.accel_noise_std_m_s2 = p.accel_noise_density_m_s2_rthz * sqrt_rate
         self.gyro_noise_std_rad_s = p.gyro_noise_density_rad_s_rthz * sqrt_rate
         self._accel_walk = p.accel_bias_random_walk_m_s3_rthz / sqrt_rate
         self._gyro_walk = p.gyro_bias_random_walk_rad_s2_rthz / sqrt_rate
+        self._accel_cov = _diag9((self.accel_noise_std_m_s2 ** 2,) * 3)
+        self._gyro_cov = _diag9((self.gyro_noise_std_rad_s ** 2,) * 3)
+
+    @property
+    def accel_bias_m_s2(self) -> np.ndarray:
+        """Current accelerometer bias, FLU [m/s^2]."""
+        return np.array(self._accel_bias)
+
+    @property
+    def gyro_bias_rad_s(self) -> np.ndarray:
+        """Current gyro bias, FLU [rad/s]."""
+        return np.array(self._gyro_bias)
 
     def sample(self, t_ns: int, *, specific_force_flu_m_s2: np.ndarray,
                omega_flu_rad_s: np.ndarray) -> dict[str, Any] | None:
@@ -145,26 +164,28 @@ class Imu(_Scheduled):
         if stamp is None:
             return None
         p = self.params
-        n = self._rng.standard_normal(12)
-        self.accel_bias_m_s2 = self.accel_bias_m_s2 + self._accel_walk * n[0:3]
-        self.gyro_bias_rad_s = self.gyro_bias_rad_s + self._gyro_walk * n[3:6]
-        accel = np.asarray(specific_force_flu_m_s2, float) + self.accel_bias_m_s2 + \
-            self.accel_noise_std_m_s2 * n[6:9]
-        gyro = np.asarray(omega_flu_rad_s, float) + self.gyro_bias_rad_s + \
-            self.gyro_noise_std_rad_s * n[9:12]
-        accel = np.clip(accel, -p.accel_range_m_s2, p.accel_range_m_s2)
-        gyro = np.clip(gyro, -p.gyro_range_rad_s, p.gyro_range_rad_s)
+        n = self._rng.standard_normal(12).tolist()
+        aw, gw = self._accel_walk, self._gyro_walk
+        ab = self._accel_bias = [b + aw * x for b, x in zip(self._accel_bias, n[0:3],
+                                                            strict=True)]
+        gb = self._gyro_bias = [b + gw * x for b, x in zip(self._gyro_bias, n[3:6],
+                                                           strict=True)]
+        a_std, g_std = self.accel_noise_std_m_s2, self.gyro_noise_std_rad_s
+        a_lim, g_lim = p.accel_range_m_s2, p.gyro_range_rad_s
+        accel = [min(max(f + b + a_std * x, -a_lim), a_lim)
+                 for f, b, x in zip(_floats3(specific_force_flu_m_s2), ab, n[6:9], strict=True)]
+        gyro = [min(max(w + b + g_std * x, -g_lim), g_lim)
+                for w, b, x in zip(_floats3(omega_flu_rad_s), gb, n[9:12], strict=True)]
         orientation_cov = [0.0] * 9
         orientation_cov[0] = -1.0
         return {
             "header": header(stamp, p.frame_id),
             "orientation": {"x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0},
             "orientation_covariance": orientation_cov,
-            "angular_velocity": _vec(gyro),
-            "angular_velocity_covariance": _diag9(np.full(3, self.gyro_noise_std_rad_s ** 2)),
-            "linear_acceleration": _vec(accel),
-            "linear_acceleration_covariance": _diag9(
-                np.full(3, self.accel_noise_std_m_s2 ** 2)),
+            "angular_velocity": {"x": gyro[0], "y": gyro[1], "z": gyro[2]},
+            "angular_velocity_covariance": list(self._gyro_cov),
+            "linear_acceleration": {"x": accel[0], "y": accel[1], "z": accel[2]},
+            "linear_acceleration_covariance": list(self._accel_cov),
         }
 
     def samples(self, t_ns: int, *, specific_force_flu_m_s2: np.ndarray,
