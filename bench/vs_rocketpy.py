@@ -28,6 +28,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+
 from hybrid_sitl import topics
 from hybrid_sitl.timebase import ns_to_s
 

@@ -93,18 +93,21 @@ class MinimalFc(Node):
             used.append(pub)
 
         def event(name: str) -> None:
-            self.get_logger().info(f"{name} at t = {t:.2f} s, baro altitude {self.altitude_m:.1f} m")
+            self.get_logger().info(
+                f"{name} at t = {t:.2f} s, baro altitude {self.altitude_m:.1f} m")
             send(self.pub_event, FlightEvent(name=name, detail="minimal_fc"))
 
         igniter = self.ignite_s <= t < self.ignite_s + 2.0
         if igniter != self.igniter:
             self.igniter = igniter
             send(self.pub_igniter, IgniterCommand(fire=igniter))
-        valve = 1.0 if (t >= self.ignite_s + self.valve_delay_s and self.state != "DESCENT") else 0.0
+        opened = t >= self.ignite_s + self.valve_delay_s
+        valve = 1.0 if opened and self.state not in ("DESCENT", "MAIN", "LANDED") else 0.0
         if valve != self.valve:
             self.valve = valve
             send(self.pub_valve, ValveCommand(position=valve))
-        self.history = [(tt, a) for tt, a in self.history if tt > t - 3.0] + [(t, self.altitude_m)]
+        self.history = [(tt, a) for tt, a in self.history if tt > t - 3.0]
+        self.history.append((t, self.altitude_m))
         if self.state == "PAD" and self.accel_x > 3 * 9.81:
             self.state = "ASCENT"
             event("LAUNCH_DETECTED")

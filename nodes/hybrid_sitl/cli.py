@@ -16,9 +16,9 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import shutil
 import sys
 import tempfile
-import shutil
 import time
 from pathlib import Path
 from typing import Any
@@ -201,7 +201,8 @@ def _print_summary(summary: dict[str, Any]) -> None:
     if summary.get("events"):
         print("  events:")
         for ev in summary["events"]:
-            print(f"    {ev['time_s']:9.3f} s  {ev['name']:<18} {ev.get('altitude_m', 0.0):9.1f} m")
+            alt = ev.get("altitude_m") or 0.0
+            print(f"    {ev['time_s']:9.3f} s  {ev['name']:<18} {alt:9.1f} m")
     for key in ("bag", "report"):
         if key in summary:
             print(f"{key}: {summary[key]}")

@@ -135,7 +135,8 @@ def _coerce(tp: Any, value: Any, name: str) -> Any:
             return tuple(_coerce(args[0], v, f"{name}[{i}]") for i, v in enumerate(value))
         if len(args) != len(value):
             raise ParameterError(name, value, f"must be a list of {len(args)} values")
-        return tuple(_coerce(a, v, f"{name}[{i}]") for i, (a, v) in enumerate(zip(args, value)))
+        return tuple(_coerce(a, v, f"{name}[{i}]")
+                     for i, (a, v) in enumerate(zip(args, value, strict=True)))
     if tp is float:
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             raise ParameterError(name, value, "must be a number")
@@ -165,7 +166,8 @@ def build(cls: type, mapping: Mapping[str, Any], prefix: str = "") -> Any:
     for key in mapping:
         if key not in fields and not (not prefix and key in ROS_KEYS):
             allowed = ", ".join(sorted(fields)) or "none"
-            raise ParameterError(dotted(key), mapping[key], f"unknown parameter (known: {allowed})")
+            raise ParameterError(dotted(key), mapping[key],
+                                 f"unknown parameter (known: {allowed})")
     kwargs = {}
     for fname, field in fields.items():
         if fname in mapping:

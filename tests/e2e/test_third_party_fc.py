@@ -13,6 +13,7 @@ import subprocess
 from pathlib import Path
 
 import pytest
+
 from conftest_graph import REPO, assert_no_orphans, cli
 
 SCENARIO = REPO / "params" / "phoenix_1a_flight.yaml"

@@ -9,10 +9,11 @@ import time
 from pathlib import Path
 
 import pytest
-from conftest_graph import DATA, assert_no_orphans, cli, cli_popen, wait_for_node
 
 from hybrid_sitl import topics
-from hybrid_sitl.io import read_bag, recover, verify
+from hybrid_sitl.io import read_bag, verify
+
+from conftest_graph import DATA, assert_no_orphans, cli, cli_popen, wait_for_node
 
 
 def odom_steps(bag: Path) -> list[int]:

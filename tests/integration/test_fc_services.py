@@ -1,5 +1,6 @@
 """The flight computer as a node: its std_srvs/Trigger services and their interlocks, in a
-manual countdown (``--manual``: ``countdown.manual: true``) of the PV-1 static fire in the ROS graph."""
+manual countdown (``--manual``: ``countdown.manual: true``) of the PV-1 static fire in the
+ROS graph."""
 
 from __future__ import annotations
 
@@ -8,20 +9,20 @@ import time
 from pathlib import Path
 
 import pytest
+
 from conftest_graph import REPO, assert_no_orphans, cli_popen, wait_for_node
 
 STATIC = REPO / "params" / "phoenix_1a_static_fire.yaml"
 
 
-def call(node, client, timeout_s: float = 20.0):
-    import rclpy
+def call(executor, client, timeout_s: float = 20.0):
     from std_srvs.srv import Trigger
 
     assert client.wait_for_service(timeout_sec=timeout_s)
     future = client.call_async(Trigger.Request())
     deadline = time.monotonic() + timeout_s
     while not future.done() and time.monotonic() < deadline:
-        rclpy.spin_once(node, timeout_sec=0.1)
+        executor.spin_once(timeout_sec=0.1)
     assert future.done()
     return future.result()
 
@@ -30,6 +31,7 @@ def call(node, client, timeout_s: float = 20.0):
 def test_services_and_interlocks(tmp_path: Path, graph_env: dict,
                                  monkeypatch: pytest.MonkeyPatch) -> None:
     import rclpy
+    from rclpy.executors import SingleThreadedExecutor
     from std_srvs.srv import Trigger
 
     text = STATIC.read_text().replace("    mode: real ", "    mode: ideal ")
@@ -45,15 +47,17 @@ def test_services_and_interlocks(tmp_path: Path, graph_env: dict,
     try:
         wait_for_node(graph_env["HYBRID_SITL_TEST_TAG"], "flight_computer")
         node = rclpy.create_node("test_operator", context=ctx)
+        executor = SingleThreadedExecutor(context=ctx)
+        executor.add_node(node)
         clients = {n: node.create_client(Trigger, f"/fc/{n}") for n in
                    ("arm", "disarm", "launch", "abort")}
-        refused = call(node, clients["launch"], timeout_s=60.0)
+        refused = call(executor, clients["launch"], timeout_s=60.0)
         assert not refused.success and "armed" in refused.message
-        assert not call(node, clients["disarm"]).success
-        assert call(node, clients["arm"]).success
-        refused_again = call(node, clients["arm"])
+        assert not call(executor, clients["disarm"]).success
+        assert call(executor, clients["arm"]).success
+        refused_again = call(executor, clients["arm"])
         assert not refused_again.success and "pad" in refused_again.message
-        assert call(node, clients["launch"]).success
+        assert call(executor, clients["launch"]).success
         out, err = proc.communicate(timeout=600)
         assert proc.returncode == 0, out + err
     finally:

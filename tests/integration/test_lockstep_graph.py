@@ -10,12 +10,13 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-from conftest_graph import DATA, assert_no_orphans, cli
 
 from hybrid_sitl import topics
 from hybrid_sitl.engine.batch import run_batch
 from hybrid_sitl.io import read_bag, verify
 from hybrid_sitl.params import load_yaml
+
+from conftest_graph import DATA, assert_no_orphans, cli
 
 TOY = DATA / "toy.yaml"
 DATA_TOPICS = (topics.ODOM, topics.BARO, topics.VALVE_CMD, topics.FC_EVENTS, topics.CLOCK_TOPIC)

@@ -7,13 +7,14 @@ import json
 from pathlib import Path
 
 import pytest
-from conftest_graph import REPO, assert_no_orphans, cli
 
 from hybrid_sitl import topics
 from hybrid_sitl.engine.batch import run_batch
 from hybrid_sitl.io import read_bag
 from hybrid_sitl.params import load_yaml
 from hybrid_sitl.summary import physical
+
+from conftest_graph import REPO, assert_no_orphans, cli
 
 SCENARIO = REPO / "params" / "sutton_booster_1d.yaml"
 

@@ -11,6 +11,7 @@ import warnings
 
 import numpy as np
 import pytest
+
 from hybrid_sitl.components.motor import Motor, MotorParams
 from hybrid_sitl.models import propellants, thermochem
 from hybrid_sitl.models.errors import ModelWarning

@@ -40,6 +40,7 @@ import math
 from dataclasses import replace
 
 import pytest
+
 from hybrid_sitl.models import feed_system as fs
 from hybrid_sitl.models import tank_ideal, tank_real
 from hybrid_sitl.models.injector import InjectorParams, orifice_diameter_m, size_injector_area

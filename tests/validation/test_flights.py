@@ -29,6 +29,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+
 from hybrid_sitl import topics
 from hybrid_sitl.engine.batch import BatchResult, run_batch
 from hybrid_sitl.engine.record import Record

@@ -43,6 +43,7 @@ import math
 
 import numpy as np
 import pytest
+
 from hybrid_sitl import topics
 from hybrid_sitl.engine.batch import BatchResult, run_batch
 from hybrid_sitl.io.validation_plots import PaperPoint, PlotMarks, RunSeries, plot_static_fire

@@ -32,6 +32,7 @@ import math
 from pathlib import Path
 
 import pytest
+
 from hybrid_sitl import topics
 from hybrid_sitl.engine.batch import run_batch
 from hybrid_sitl.params import load_yaml

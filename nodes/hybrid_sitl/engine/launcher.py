@@ -151,7 +151,8 @@ class Launcher:
 
     def _progress(self, line: str) -> None:
         fields = dict(kv.split("=", 1) for kv in line.split()[1:])
-        status = f"  sim t = {float(fields['sim_time_s']):8.2f} s   real-time factor {fields['rtf']}x"
+        t_s = float(fields["sim_time_s"])
+        status = f"  sim t = {t_s:8.2f} s   real-time factor {fields['rtf']}x"
         with self._lock:
             self._status = status
             if self.tty:

@@ -52,7 +52,7 @@ class WindParams:
                 f"must have as many entries as altitude_m ({n})")
         require(len(self.direction_deg) == n, "direction_deg", self.direction_deg,
                 f"must have as many entries as altitude_m ({n})")
-        require(all(b > a for a, b in zip(self.altitude_m, self.altitude_m[1:])),
+        require(all(b > a for a, b in zip(self.altitude_m, self.altitude_m[1:], strict=False)),
                 "altitude_m", self.altitude_m, "must be strictly increasing")
         require(all(math.isfinite(s) and s >= 0.0 for s in self.speed_m_s), "speed_m_s",
                 self.speed_m_s, "every entry must be >= 0")

@@ -7,7 +7,7 @@ integer nanoseconds. ``to_ros(from_ros(m)) == m`` and ``from_ros(to_ros(d)) == d
 from __future__ import annotations
 
 import importlib
-from functools import lru_cache
+from functools import cache
 from typing import Any
 
 from hybrid_sitl.messages import canonical
@@ -16,7 +16,7 @@ from hybrid_sitl.timebase import NS_PER_S
 _ROS_TIME = {"builtin_interfaces/Time", "builtin_interfaces/Duration"}
 
 
-@lru_cache(maxsize=None)
+@cache
 def message_class(typename: str) -> type:
     """The rclpy class of 'pkg/msg/Type'."""
     pkg, _, name = typename.split("/")
@@ -28,7 +28,7 @@ def _full(ros_type: str) -> str:
     return f"{pkg}/msg/{name}"
 
 
-@lru_cache(maxsize=None)
+@cache
 def _plan(cls: type) -> list[tuple[str, str, Any]]:
     """(field, kind, arg) per field: kind in time|msg|msgseq|plain."""
     plan = []

@@ -10,8 +10,8 @@ from typing import Any
 
 import rclpy
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
-from rclpy.signals import SignalHandlerOptions
 from rclpy.node import Node
+from rclpy.signals import SignalHandlerOptions
 
 from hybrid_sitl.models.errors import ParameterError
 from hybrid_sitl.params import unflatten

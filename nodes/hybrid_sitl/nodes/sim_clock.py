@@ -132,7 +132,8 @@ def spin(node: SimClock, executor: SingleThreadedExecutor) -> None:
         now = time.monotonic()
         if node.missing(step):
             if now > stall_at:
-                log.error(f"stall: no StepDone for step {step} (t = {ns_to_s(node.conductor.time_ns(step)):.3f} s) "
+                t_s = ns_to_s(node.conductor.time_ns(step))
+                log.error(f"stall: no StepDone for step {step} (t = {t_s:.3f} s) "
                           f"within {node.params.stall_timeout_s:g} s from: "
                           f"{', '.join(node.missing(step))}")
                 node.exit_code = EXIT_STALL

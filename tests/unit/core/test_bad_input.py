@@ -36,11 +36,13 @@ TOY_TEXT = TOY.read_text()
      "toy_plant.nosie = 1.0: unknown parameter"),
     (TOY_TEXT.replace("noise: 0.3", "noise: fast"), "toy_plant.noise = 'fast': must be a number"),
     (TOY_TEXT.replace("t_end_s: 5.0", "t_end_s: -1.0"), "sim_clock.t_end_s = -1.0: must be in"),
-    (TOY_TEXT.replace("step_s: 0.005", "step_s: 0.5"), "/**.step_s = 0.5: must be in [0.0001, 0.1]"),
+    (TOY_TEXT.replace("step_s: 0.005", "step_s: 0.5"),
+     "/**.step_s = 0.5: must be in [0.0001, 0.1]"),
     (TOY_TEXT.replace("seed: 7", "seed: -3"), "/**.seed = -3: must be a non-negative"),
     (TOY_TEXT.replace("end_on_events: [LANDED]", "end_on_events: [landed]"),
      "sim_clock.end_on_events = 'landed': event names are upper case"),
-    (TOY_TEXT + "mystery_node:\n  ros__parameters: {a: 1}\n", "unknown node section 'mystery_node'"),
+    (TOY_TEXT + "mystery_node:\n  ros__parameters: {a: 1}\n",
+     "unknown node section 'mystery_node'"),
 ])
 def test_bad_scenario_one_line_exit_2(tmp_path: Path, capsys: pytest.CaptureFixture,
                                       text: str, must_contain: str) -> None:

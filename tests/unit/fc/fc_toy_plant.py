@@ -24,6 +24,7 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
+
 from hybrid_sitl.components.base import header
 from hybrid_sitl.engine.record import Record
 from hybrid_sitl.models.atmosphere import us76

@@ -9,6 +9,7 @@ import math
 
 import pytest
 from fc_toy_plant import ToyConfig, events, fly
+
 from hybrid_sitl.components.flight_computer import FlightComputer, Params
 from hybrid_sitl.components.flight_phases import Phase
 from hybrid_sitl.params import build

@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pytest
+
 from hybrid_sitl.models import estimator as est
 from hybrid_sitl.models.errors import ParameterError
 

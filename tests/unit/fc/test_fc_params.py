@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import pytest
+
 from hybrid_sitl.components.flight_computer import Params
 from hybrid_sitl.models.errors import ParameterError
 from hybrid_sitl.params import build, to_mapping

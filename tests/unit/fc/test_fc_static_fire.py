@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import pytest
 from fc_toy_plant import ToyConfig, events, fly
+
 from hybrid_sitl.components.flight_computer import FlightComputer, Params
 from hybrid_sitl.components.flight_phases import GROUND_PHASES, Phase
 from hybrid_sitl.params import build

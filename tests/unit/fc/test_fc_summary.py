@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import pytest
+
 from hybrid_sitl.engine.record import Record
 from hybrid_sitl.summary import summarize as summarize_all
 from hybrid_sitl.summary.flight import summarize

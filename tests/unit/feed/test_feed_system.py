@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import pytest
+
 from hybrid_sitl.models import feed_system as fs
 from hybrid_sitl.models.injector import InjectorParams
 from hybrid_sitl.models.tank_common import Phase, TankParams

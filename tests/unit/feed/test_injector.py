@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pytest
+
 from hybrid_sitl.models import injector as inj
 from hybrid_sitl.models.errors import ParameterError
 from hybrid_sitl.models.n2o_properties import saturation_table

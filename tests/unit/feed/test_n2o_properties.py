@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+
 from hybrid_sitl.models import n2o_properties as n2o
 
 CP = pytest.importorskip("CoolProp.CoolProp")

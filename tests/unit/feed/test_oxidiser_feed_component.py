@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import pytest
+
 from hybrid_sitl import topics
 from hybrid_sitl.components.oxidiser_feed import OxidiserFeed
 from hybrid_sitl.messages import canonical

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import pytest
+
 from hybrid_sitl.models import tank_ideal as ti
 from hybrid_sitl.models import tank_real as tr
 from hybrid_sitl.models.errors import ParameterError

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+
 from hybrid_sitl.models import feed_system as fs
 from hybrid_sitl.models import flow_methods as fm
 from hybrid_sitl.models import pressure_transducer as pt

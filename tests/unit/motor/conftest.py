@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import pytest
+
 from hybrid_sitl.models import propellants, thermochem
 
 SMALL_GRID = thermochem.GridSpec(of_min=2.0, of_max=12.0, of_points=21, pc_min_pa=0.5e5,

@@ -11,6 +11,7 @@ import itertools
 from functools import lru_cache
 
 import pytest
+
 from hybrid_sitl.components.motor import Motor, MotorParams
 from hybrid_sitl.params import build
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 
 import pytest
+
 from hybrid_sitl.models import grain as g
 from hybrid_sitl.models.errors import ParameterError
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import pytest
+
 from hybrid_sitl.models import ignition as ign
 from hybrid_sitl.models.errors import ParameterError
 

@@ -7,6 +7,7 @@ import warnings
 
 import numpy as np
 import pytest
+
 from hybrid_sitl import topics
 from hybrid_sitl.components.motor import Motor, MotorParams
 from hybrid_sitl.models import grain as grain_model

@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 
 import pytest
+
 from hybrid_sitl import topics
 from hybrid_sitl.engine.record import Record
 from hybrid_sitl.summary.propulsion import summarize

@@ -7,6 +7,7 @@ import warnings
 
 import numpy as np
 import pytest
+
 from hybrid_sitl.models import propellants, thermochem
 from hybrid_sitl.models.errors import ModelWarning, ParameterError
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import pytest
+
 from hybrid_sitl.models import thrust_curve as tc
 from hybrid_sitl.models.errors import ParameterError
 

@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pytest
+
 from hybrid_sitl.models import gravity, ground, rail
 from hybrid_sitl.models import rigid_body as rb
 from hybrid_sitl.models.errors import ParameterError

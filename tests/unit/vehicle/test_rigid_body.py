@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pytest
+
 from hybrid_sitl.models import rigid_body as rb
 from hybrid_sitl.models.errors import ParameterError
 from hybrid_sitl.models.integrator import euler_step, integrate, rk4_step

@@ -8,6 +8,7 @@ import warnings
 
 import numpy as np
 import pytest
+
 from hybrid_sitl import topics
 from hybrid_sitl.components.base import header
 from hybrid_sitl.components.vehicle import ThrusterLayout, Vehicle, VehicleParams, _FastAero

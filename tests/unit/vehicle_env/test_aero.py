@@ -7,6 +7,7 @@ import math
 
 import numpy as np
 import pytest
+
 from hybrid_sitl.models.aero import (
     AeroParams,
     aero_loads,

@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 
 import pytest
+
 from hybrid_sitl.models.atmosphere import (
     ANDERSON_VT,
     US76,

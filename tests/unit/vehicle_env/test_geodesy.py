@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pytest
+
 from hybrid_sitl.models import geodesy as geo
 
 A = 6_378_137.0

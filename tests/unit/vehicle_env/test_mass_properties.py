@@ -7,6 +7,7 @@ import math
 
 import numpy as np
 import pytest
+
 from hybrid_sitl.models.errors import ParameterError
 from hybrid_sitl.models.mass_properties import (
     MassParams,

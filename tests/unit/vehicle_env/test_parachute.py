@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pytest
+
 from hybrid_sitl.models.atmosphere import us76
 from hybrid_sitl.models.errors import ParameterError
 from hybrid_sitl.models.parachute import Parachute, ParachuteParams, drag_force_n, terminal_speed

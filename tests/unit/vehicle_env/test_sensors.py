@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pytest
+
 from hybrid_sitl.models.errors import ParameterError
 from hybrid_sitl.models.geodesy import geodetic_to_enu
 from hybrid_sitl.models.sensors import (
