@@ -41,8 +41,8 @@ freezes and ``landed`` is set. Above the atmosphere model's top (1000 km) the ai
 
 Integration: RK4 (``models.integrator``) in substeps of at most ``substep_s`` over each bus
 step, holding that step's inputs (thrust, ACS forces, mass properties, wind gust sampled
-per stage) constant. 5 ms substeps agree with 1 ms ones to 2e-5 m on a 1.4 km apogee
-(bench/vs_rocketpy.py). The loads in the substeps are evaluated in floats by ``_FastAero``
+per stage) constant. 5 ms substeps agree with 1 ms ones to 0.02 m (1.3e-5) on a 1.4 km
+apogee (bench/vs_rocketpy.py). The loads in the substeps are evaluated in floats by ``_FastAero``
 and ``_FastAir`` (the models of ``aero.py`` and ``atmosphere.py`` tabulated per Mach / per
 layer once and tested equal to them): numpy on 3-vectors costs more than the arithmetic.
 """
