@@ -4,7 +4,9 @@ The rocket, motor and conditions are defined once in ``bench/vs_rocketpy.py`` (f
 ogive rocket, dry 15 kg, a 3.2 s thrust curve with 1.8 kg of propellant leaving as
 impulse / exhaust velocity, Cd(Mach) tables, 5 m rail at 85 deg elevation and 30 deg
 azimuth, no wind, constant gravity, standard atmosphere, Earth rotation off in RocketPy).
-Our vehicle component is driven alone with a prescribed ``/motor/state`` stream.
+Ours is a real batch-engine run of that scenario: our flight computer at 200 Hz (its
+countdown fires the igniter), the motor in thrust-curve mode and the vehicle fed by its own
+sensors; times count from ignition.
 
 Measured (this machine, bus step 5 ms, RK4 substep 5 ms; RocketPy LSODA rtol 1e-6):
   apogee          RocketPy 1429.2 m   ours 1430.9 m   +0.11 %   tolerance 1 %

@@ -587,7 +587,7 @@ class Vehicle(Component):
             bz = r02 * vx + r12 * vy + r22 * vz
             ox, oy, oz = s.omega_flu_rad_s.tolist() if six_dof else self._omega(s).tolist()
             ax, ay, az, amx, amy, amz = self._aero.loads(
-                bx, by, bz, ox, oy, oz, rho, sound, h.mass.cg_from_nose_m, h.thrust_n > 0.0)
+                bx, by, bz, ox, oy, oz, rho, sound, h.mass.cg_from_nose_m, self._motor_on())
             fx, fy, fz = fx + ax, fy + ay, fz + az
             if p.mode != "1dof":
                 mx, my, mz = mx + amx, my + amy, mz + amz
@@ -599,6 +599,11 @@ class Vehicle(Component):
             k = 0.5 * rho * cds * math.sqrt(vx * vx + vy * vy + vz * vz)
             ex, ey, ez = ex - k * vx, ey - k * vy, ez - k * vz
         return (ex, ey, ez), (mx, my, mz)
+
+    def _motor_on(self) -> bool:
+        """Power-on drag while the motor burns: thrust, and not yet below the burnout
+        fraction of its peak (a weak vapour tail flies the coast on power-off drag)."""
+        return self.held.thrust_n > 0.0 and not self._burned_out
 
     def _observe(self, t_s: float, s: Any) -> dict[str, Any]:
         """Air, wind and aero quantities at a state (for the published messages)."""
@@ -614,7 +619,7 @@ class Vehicle(Component):
             bx, by, bz = (r.T @ v_air).tolist()
             coeffs = self._aero.coefficients(bx, by, bz, air.speed_of_sound_m_s,
                                              self.held.mass.cg_from_nose_m,
-                                             self.held.thrust_n > 0.0)
+                                             self._motor_on())
         return {"air": air, "g": g, "wind": wind, "v_air": v_air, "aero": coeffs,
                 "chute_area": self._chute_area_m2(t_s), "rotation": r}
 
