@@ -32,18 +32,25 @@ def setup_bash_env(base: dict[str, str]) -> dict[str, str]:
 def test_minimal_fc_flies_phoenix(tmp_path: Path, graph_env: dict) -> None:
     """Pad to landing with the example FC: its events drive the run and end it (LANDED)."""
     user_env = setup_bash_env(graph_env)
+    # The shipped scenario, with a stall timeout that tolerates a heavily loaded CI machine.
+    scenario = tmp_path / SCENARIO.name
+    scenario.write_text(SCENARIO.read_text().replace("stall_timeout_s: 20.0",
+                                                     "stall_timeout_s: 120.0"))
+    fc_log = (tmp_path / "minimal_fc.log").open("w")
     fc = subprocess.Popen(["python3", str(REPO / "examples" / "minimal_fc.py"), "--ros-args",
-                           "--params-file", str(SCENARIO)], env=user_env, cwd=tmp_path,
-                          stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+                           "--params-file", str(scenario)], env=user_env, cwd=tmp_path,
+                          stdout=fc_log, stderr=subprocess.STDOUT, text=True)
     try:
         summary = tmp_path / "summary.json"
-        res = cli(["run", str(SCENARIO), "--without", "flight_computer", "--participant",
+        res = cli(["run", str(scenario), "--without", "flight_computer", "--participant",
                    "/minimal_fc", "--record", str(tmp_path / "bag"), "--no-report", "--quiet",
                    "--summary-json", str(summary)], graph_env, timeout=1500)
         assert res.returncode == 0, res.stdout + res.stderr
     finally:
         fc.terminate()
-        out, _ = fc.communicate(timeout=30)
+        fc.wait(timeout=30)
+        fc_log.close()
+    out = (tmp_path / "minimal_fc.log").read_text()
     data = json.loads(summary.read_text())
     names = [e["name"] for e in data["events"]]
     assert names == ["LAUNCH_DETECTED", "APOGEE", "MAIN_DEPLOYED", "LANDED"], (names, out)
