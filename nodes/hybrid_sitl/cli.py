@@ -144,7 +144,9 @@ def _run_graph(scen: Any, args: argparse.Namespace, bag: Path) -> tuple[dict | N
     run = GraphRun(scenario_path=scen.path, scenario=scen.data, nodes=scen.nodes, bag_path=bag,
                    storage=args.storage, seed=args.seed, t_end_s=args.t_end, rtf=args.rtf,
                    participants=tuple(args.participant), manual=args.manual)
-    log = (lambda _line: None) if args.quiet else None
+    # --quiet hides the nodes' INFO lines, never their warnings and errors.
+    log = (lambda line: None if "] [INFO]" in line or line.endswith("] [INFO]")
+           else print(line, flush=True)) if args.quiet else None
     outcome = Launcher(run, log=log).execute()
     if outcome.exit_code != 0:
         print(f"hybrid-sitl: run failed: {outcome.reason}", file=sys.stderr)
