@@ -54,6 +54,10 @@ class Component(ABC):
     subscribes: ClassVar[tuple[str, ...]] = ()
     publishes: ClassVar[tuple[str, ...]] = ()
     Params: ClassVar[type]
+    #: True when every message ``step`` returns is already what
+    #: ``hybrid_sitl.messages.canonical`` makes of it (all fields, Python scalars, lists):
+    #: the batch engine then records and delivers it as it is instead of copying it.
+    canonical_outputs: ClassVar[bool] = False
 
     def __init__(self, params: Any, seed: int = 0) -> None:
         self.params = params

@@ -163,6 +163,7 @@ class OxidiserFeed(Component):
     subscribes: ClassVar[tuple[str, ...]] = (topics.MOTOR_STATE, topics.VALVE_CMD)
     publishes: ClassVar[tuple[str, ...]] = (topics.FEED_STATE, topics.TANK_PRESSURE)
     Params: ClassVar[type] = OxidiserFeedParams
+    canonical_outputs: ClassVar[bool] = True
 
     def reset(self) -> None:
         """Load the tank (ParameterError for an impossible load), valve at its initial position."""

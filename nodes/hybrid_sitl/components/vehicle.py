@@ -42,38 +42,37 @@ freezes and ``landed`` is set. Above the atmosphere model's top (1000 km) the ai
 Integration: RK4 (``models.integrator``) in substeps of at most ``substep_s`` over each bus
 step, holding that step's inputs (thrust, ACS forces, mass properties, wind gust sampled
 per stage) constant. 5 ms substeps agree with 1 ms ones to 0.02 m (1.3e-5) on a 1.4 km
-apogee (bench/vs_rocketpy.py). The loads in the substeps are evaluated in floats by ``_FastAero``
-and ``_FastAir`` (the models of ``aero.py`` and ``atmosphere.py`` tabulated per Mach / per
-layer once and tested equal to them): numpy on 3-vectors costs more than the arithmetic.
+apogee (bench/vs_rocketpy.py). The loads in the substeps are evaluated in floats
+(``models.aero_tables.TabulatedAero``, ``models.atmosphere.FastAtmosphere``: the models
+tabulated per Mach / per layer, tested equal to them) and the RK4 stages move the packed
+13 floats (``models.integrator.rk4_step_floats``): numpy on 3-vectors costs more than the
+arithmetic.
 """
 
 from __future__ import annotations
 
-import bisect
 import math
 import warnings
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any, ClassVar, Literal
 
 import numpy as np
 
 from hybrid_sitl import topics
-from hybrid_sitl.components.base import Component, Inputs, Outputs, component_rng, header
+from hybrid_sitl.components.base import Component, Inputs, Outputs, component_rng
 from hybrid_sitl.models import ground, rail
 from hybrid_sitl.models import rigid_body as rb
-from hybrid_sitl.models.aero import AeroParams, cn_alpha_cp
+from hybrid_sitl.models.aero import AeroParams
+from hybrid_sitl.models.aero_tables import TabulatedAero
 from hybrid_sitl.models.atmosphere import (
-    MAX_ALTITUDE_M,
     AtmosphereParams,
     AtmosphereState,
-    atmosphere,
-    layered_atmosphere,
-    table_for,
+    FastAtmosphere,
 )
-from hybrid_sitl.models.barrowman import barrowman_components
 from hybrid_sitl.models.errors import ModelWarning, ParameterError, require, require_range
 from hybrid_sitl.models.gravity import GravityParams, gravity_m_s2
-from hybrid_sitl.models.integrator import rk4_step
+from hybrid_sitl.models.integrator import rk4_step, rk4_step_floats
 from hybrid_sitl.models.mass_properties import MassParams, MassState, mass_properties
 from hybrid_sitl.models.parachute import Parachute, ParachuteParams
 from hybrid_sitl.models.sensors import Barometer, BaroParams, Gps, GpsParams, Imu, ImuParams
@@ -171,160 +170,21 @@ class _Held:
     fuel_kg: float = 0.0
 
 
-class _FastAero:
-    """``aero.aero_loads`` evaluated in floats from per-Mach tables built once.
+@dataclass(frozen=True, slots=True)
+class _Truth:
+    """What the sensors and the published messages see at one (time, state)."""
 
-    Inside the integrator the aero loads are needed four times per substep; numpy on
-    3-vectors costs more than the arithmetic there. This evaluator tabulates the sums over
-    the lifting components of CN_alpha, CN_alpha X and CN_alpha X^2 (X the component's CP)
-    from ``barrowman_components`` on a 0.005 Mach grid up to Mach 5 (or the tables' top),
-    which also holds every breakpoint of the user tables (with ``cn_source = "table"``
-    CN and CP are interpolated themselves, as aero.py does); above the grid it calls
-    ``barrowman_components`` directly. It then applies the force, moment and damping
-    formulas of ``hybrid_sitl.models.aero`` (its module docstring).
-    ``tests/unit/vehicle/test_vehicle_component.py`` checks it against ``aero_loads``
-    (forces, moments, coefficients) to 1e-5 relative (the grid interpolates the fins'
-    compressibility factor; exact for the user CN tables and for the drag).
-    """
-
-    def __init__(self, params: AeroParams) -> None:
-        self.p = params
-        # A fine grid up to Mach 5 (Barrowman's compressibility factor varies sub- and
-        # supersonically) plus every breakpoint of the user tables (linear between them);
-        # above the grid the components are evaluated directly.
-        self.top = max(5.0, max(params.mach), max(params.table_mach))
-        grid = set(np.round(np.arange(0.0, self.top + 1e-9, 0.005), 6).tolist())
-        grid.update(params.mach)
-        grid.update(params.table_mach)
-        grid.add(self.top)
-        self.grid = sorted(grid)
-        rows = []
-        self.table_mode = params.cn_source == "table"
-        for m in self.grid:
-            if self.table_mode:   # CN and CP each linear in Mach: interpolate them, not products
-                rows.append(cn_alpha_cp(params, m))
-                continue
-            comps = barrowman_components(params, m)
-            rows.append((sum(c for _, c, _ in comps), sum(c * x for _, c, x in comps),
-                         sum(c * x * x for _, c, x in comps)))
-        self.rows = rows
-        self.cd_mach = list(params.mach)
-        self.cd_on = [params.drag_multiplier * c for c in params.cd_power_on]
-        self.cd_off = [params.drag_multiplier * c for c in params.cd_power_off]
-        self.s_ref = params.reference_area_m2
-        self.d = params.body_diameter_m
-
-    @staticmethod
-    def _interp(xs: list[float], ys: list[Any], x: float) -> Any:
-        if x <= xs[0]:
-            return ys[0]
-        if x >= xs[-1]:
-            return ys[-1]
-        i = bisect.bisect_right(xs, x) - 1
-        f = (x - xs[i]) / (xs[i + 1] - xs[i])
-        a, b = ys[i], ys[i + 1]
-        if type(a) is tuple:
-            if len(a) == 3:   # the Barrowman sums: written out (a generator costs more)
-                return (a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1]),
-                        a[2] + f * (b[2] - a[2]))
-            return tuple(u + f * (w - u) for u, w in zip(a, b, strict=True))
-        return a + f * (b - a)
-
-    def _sums(self, mach: float) -> tuple[float, float, float]:
-        """sum CN_alpha, sum CN_alpha X, sum CN_alpha X^2 over the components at ``mach``."""
-        if mach > self.top and not self.table_mode:
-            comps = barrowman_components(self.p, mach)
-            return (sum(c for _, c, _ in comps), sum(c * x for _, c, x in comps),
-                    sum(c * x * x for _, c, x in comps))
-        if self.table_mode:
-            cn, cp = self._interp(self.grid, self.rows, mach)
-            return cn, cn * cp, cn * cp * cp
-        return self._interp(self.grid, self.rows, mach)
-
-    def coefficients(self, vx: float, vy: float, vz: float, sound: float, cg: float,
-                     motor_on: bool) -> tuple[float, float, float, float, float]:
-        """(mach, alpha_total_rad, cd, cp_from_nose_m, static_margin_cal) as aero_loads."""
-        speed = math.sqrt(vx * vx + vy * vy + vz * vz)
-        mach = speed / sound
-        cd = self._interp(self.cd_mach, self.cd_on if motor_on else self.cd_off, mach)
-        c0, c1, _ = self._sums(mach)
-        cp = c1 / c0 if c0 != 0.0 else cg
-        alpha = math.atan2(math.hypot(vy, vz), vx) if speed >= 1e-6 else 0.0
-        return mach, alpha, cd, cp, (cp - cg) / self.d
-
-    def loads(self, vx: float, vy: float, vz: float, wx: float, wy: float, wz: float,
-              rho: float, sound: float, cg: float, motor_on: bool
-              ) -> tuple[float, float, float, float, float, float]:
-        """(Fx, Fy, Fz, Mx, My, Mz) in FLU, moment about the CG."""
-        speed = math.sqrt(vx * vx + vy * vy + vz * vz)
-        if speed < 1e-6:
-            return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
-        mach = speed / sound
-        cd = self._interp(self.cd_mach, self.cd_on if motor_on else self.cd_off, mach)
-        c0, c1, c2 = self._sums(mach)
-        q = 0.5 * rho * speed * speed
-        qs = q * self.s_ref
-        fx = -qs * cd * vx / speed
-        fy = fz = 0.0
-        v_trans = math.hypot(vy, vz)
-        if v_trans > 0.0:
-            normal = qs * c0 * math.sin(math.atan2(v_trans, vx))
-            fy = -normal * vy / v_trans
-            fz = -normal * vz / v_trans
-        cp = c1 / c0 if c0 != 0.0 else cg
-        arm = cg - cp
-        p = self.p
-        d = self.d
-        damping = 0.5 * rho * speed * self.s_ref * (c2 - 2.0 * cg * c1 + cg * cg * c0)
-        damping -= qs * d * p.pitch_damping_cmq * d / (2.0 * speed)
-        mx = qs * d * p.roll_damping_clp * d / (2.0 * speed) * wx
-        return fx, fy, fz, mx, -arm * fz - damping * wy, arm * fy - damping * wz
+    accel_enu_m_s2: tuple[float, float, float]
+    air: AtmosphereState
+    gravity_m_s2: float
+    wind_enu_m_s: tuple[float, float, float]
+    air_velocity_enu_m_s: tuple[float, float, float]
+    aero: tuple[float, float, float, float, float] | None   # TabulatedAero.coefficients
+    chute_area_m2: float
+    rotation: tuple[float, ...]                            # R(q) row by row
 
 
-class _FastAir:
-    """``atmosphere.atmosphere`` in floats for the integrator's hot path.
-
-    The layer bases (temperature, pressure) come from the reference model itself, evaluated
-    once at each base; inside a layer the same laws apply (models/atmosphere.py docstring:
-    gradient ``p = p_b (T / T_b)^(-g0 / (a R))``, isothermal ``p = p_b exp(-g0 dh / (R T_b))``
-    in geopotential altitude). Above the model's top: vacuum. Tested equal to the
-    reference to 1e-12 relative (tests/unit/vehicle/test_vehicle_component.py).
-    """
-
-    def __init__(self, params: AtmosphereParams) -> None:
-        tab = table_for(params)
-        self.r_earth = tab.earth_radius_m
-        self.gas = tab.gas_constant_j_kg_k
-        self.g_over_r = tab.g0_m_s2 / tab.gas_constant_j_kg_k
-        self.gamma_r = tab.gamma * tab.gas_constant_j_kg_k
-        self.bases = list(tab.base_geopotential_m)
-        self.lapse = list(tab.lapse_k_per_m)
-        self.site = params.launch_altitude_m
-        self.offset = params.temperature_offset_k
-        self.t_base, self.p_base = [], []
-        for h in self.bases:
-            z = self.r_earth * h / (self.r_earth - h)
-            st = layered_atmosphere(tab, min(z, MAX_ALTITUDE_M), self.offset)
-            self.t_base.append(st.temperature_k)
-            self.p_base.append(st.pressure_pa)
-        self.top = atmosphere(params, MAX_ALTITUDE_M - params.launch_altitude_m)
-
-    def at(self, height_m: float) -> tuple[float, float, float]:
-        """(density, speed of sound, pressure) at a height above the launch site."""
-        z = self.site + height_m
-        if z > MAX_ALTITUDE_M:
-            return 0.0, self.top.speed_of_sound_m_s, 0.0
-        h = self.r_earth * z / (self.r_earth + z)
-        i = max(bisect.bisect_right(self.bases, h) - 1, 0)
-        dh = h - self.bases[i]
-        lapse = self.lapse[i]
-        tb = self.t_base[i]
-        if lapse == 0.0:
-            t, p = tb, self.p_base[i] * math.exp(-self.g_over_r * dh / tb)
-        else:
-            t = tb + lapse * dh
-            p = self.p_base[i] * (t / tb) ** (-self.g_over_r / lapse)
-        return p / (self.gas * t), math.sqrt(self.gamma_r * t), p
+Loads = Callable[..., tuple[float, float, float, float, float, float]]
 
 
 def _fields(msg: dict[str, Any] | None, *names: str, default: float = 0.0) -> float:
@@ -350,6 +210,7 @@ class Vehicle(Component):
                                             topics.IMU, topics.BARO, topics.GPS,
                                             topics.SIM_EVENTS)
     Params: ClassVar[type] = VehicleParams
+    canonical_outputs: ClassVar[bool] = True
     params: VehicleParams
 
     # --- lifecycle -----------------------------------------------------------------------
@@ -379,8 +240,8 @@ class Vehicle(Component):
         self._thr_pos = np.array([lay.position_from_nose_m, lay.position_y_m,
                                   lay.position_z_m], float).T.reshape(lay.count, 3)
         self.held = _Held()
-        self._aero = _FastAero(p.aero) if p.aero is not None else None
-        self._fast_air = _FastAir(p.atmosphere)
+        self._aero = TabulatedAero(p.aero) if p.aero is not None else None
+        self._fast_air = FastAtmosphere(p.atmosphere)
         if self._aero is not None and p.mode == "6dof":
             self._warn_if_unstable()
         self._calm = p.wind.gust_intensity_m_s == 0.0 and not any(p.wind.speed_m_s)
@@ -401,9 +262,12 @@ class Vehicle(Component):
         self._events: list[tuple[str, str]] = []
         self._sensor_msgs: dict[str, list[dict[str, Any]]] = {
             topics.IMU: [], topics.BARO: [], topics.GPS: []}
-        self._accel_enu = np.zeros(3)
         self._truth_memo: tuple[Any, ...] | None = None
         self._any_deployed = False
+        self._rail_dir_floats = tuple(self._rail_dir.tolist())
+        self._bound_key: tuple[Any, ...] | None = None
+        self._k1: tuple[float, Any, tuple[float, ...]] | None = None
+        self._bind_loads()
 
     def _warn_if_unstable(self) -> None:
         """Unstable vehicles may fly (warn); the static margin uses the dry CG at Mach 0."""
@@ -435,23 +299,21 @@ class Vehicle(Component):
                              grain_port_diameter_m=port)
         h = self.held
         h.mass = ms
-        inertia = 0.5 * (ms.inertia_flu_kg_m2 + ms.inertia_flu_kg_m2.T)
         try:
-            h.body = rb.BodyMass(ms.mass_kg, inertia)
+            h.body = rb.BodyMass(ms.mass_kg, ms.inertia_flu_kg_m2)
         except ParameterError:
             # a point mass on the axis (no propellant, zero dry inertia): keep it finite
-            h.body = rb.BodyMass(ms.mass_kg, inertia + 1e-9 * np.eye(3))
+            h.body = rb.BodyMass(ms.mass_kg, ms.inertia_flu_kg_m2 + 1e-9 * np.eye(3))
         h.oxidiser_kg = max(liquid, 0.0) + max(vapour, 0.0)
         h.fuel_kg = max(grain, 0.0)
-        inertia = ms.inertia_flu_kg_m2
+        (ixx, ixy, ixz), (_, iyy, iyz), (_, _, izz) = ms.inertia_flu_kg_m2.tolist()
         # /vehicle/mass without its header: changes only here, published every step
         self._mass_fields = {
             "mass_kg": ms.mass_kg, "propellant_mass_kg": ms.propellant_mass_kg,
             "oxidiser_mass_kg": h.oxidiser_kg, "fuel_mass_kg": h.fuel_kg,
             "cg_from_nose_m": ms.cg_from_nose_m,
-            "ixx_kg_m2": float(inertia[0, 0]), "iyy_kg_m2": float(inertia[1, 1]),
-            "izz_kg_m2": float(inertia[2, 2]), "ixy_kg_m2": float(inertia[0, 1]),
-            "ixz_kg_m2": float(inertia[0, 2]), "iyz_kg_m2": float(inertia[1, 2]),
+            "ixx_kg_m2": ixx, "iyy_kg_m2": iyy, "izz_kg_m2": izz, "ixy_kg_m2": ixy,
+            "ixz_kg_m2": ixz, "iyz_kg_m2": iyz,
             "liquid_column_length_m": ms.liquid_column_length_m,
         }
 
@@ -542,15 +404,6 @@ class Vehicle(Component):
 
     # --- loads ---------------------------------------------------------------------------
 
-    def _air(self, z: float) -> AtmosphereState:
-        """The atmosphere model, and vacuum above its top (1000 km): the VT booster's
-        ballistic arc climbs past it."""
-        p = self.params.atmosphere
-        if p.launch_altitude_m + z <= MAX_ALTITUDE_M:
-            return atmosphere(p, z)
-        top = atmosphere(p, MAX_ALTITUDE_M - p.launch_altitude_m)
-        return AtmosphereState(0.0, 0.0, top.temperature_k, top.speed_of_sound_m_s)
-
     def _chute_area_m2(self, t_s: float) -> float:
         return sum(c.drag_area_m2(t_s) for c in self._chutes.values()
                    if c is not None and c.deployed)
@@ -560,44 +413,117 @@ class Vehicle(Component):
             return _ZERO3
         return self._wind.velocity_enu(t_s, max(z, 0.0))
 
-    def _force_moment(self, t_s: float, s: Any) -> tuple[tuple[float, float, float],
-                                                        tuple[float, float, float]]:
-        """Total force (ENU) and moment about the CG (FLU), in floats (the hot path)."""
+    def _held_key(self) -> tuple[Any, ...]:
+        """Everything ``_loads`` binds that can change between bus steps."""
+        h = self.held
+        return (h.thrust_n, h.acs_f, h.acs_m, self._mass_key, self._motor_on(),
+                self._any_deployed, self.on_rail)
+
+    def _bind_loads(self) -> None:
+        """Bind this step's held inputs into the rate functions, unless they are the last
+        step's (then the last rate evaluated at the current state is still this step's
+        first RK4 stage: ``_k1``)."""
+        key = self._held_key()
+        if key == self._bound_key:
+            return
+        self._bound_key = key
+        self._k1 = None
+        self._held_loads = self._loads()
+        if isinstance(self.state, rb.RigidBodyState):
+            self._rate6 = self._rates_6dof()
+
+    def _loads(self) -> Loads:
+        """``loads(t, y)``: the total force (ENU) and moment about the CG (FLU) at a time
+        and a packed 6-DOF state ``y`` (position, velocity ENU, quaternion, FLU body
+        rates: 13 floats), with this step's held inputs bound. Floats throughout (the
+        integrator's hot path: numpy on 3-vectors costs more than the arithmetic)."""
         p = self.params
         h = self.held
         m = h.body.mass_kg
-        six_dof = type(s) is rb.RigidBodyState
-        if six_dof:
-            vx, vy, vz = s.velocity_enu_m_s.tolist()
-            z = s.position_enu_m.tolist()[2]
-        else:
-            z = self._height(s)
-            vx, vy, vz = self._velocity_enu(s).tolist()
-        rho, sound, _ = self._fast_air.at(z)
-        g = gravity_m_s2(p.gravity, p.atmosphere.launch_altitude_m + z)
-        r00, r01, r02, r10, r11, r12, r20, r21, r22 = _rot(self._attitude(s))
-        if not (self._calm or p.mode != "6dof"):
-            wx_, wy_, wz_ = self._wind.velocity_enu(t_s, max(z, 0.0)).tolist()
-            vx, vy, vz = vx - wx_, vy - wy_, vz - wz_
-        fx, fy, fz = (h.thrust_n + h.acs_f[0], h.acs_f[1], h.acs_f[2])
-        mx, my, mz = h.acs_m
-        if self._aero is not None:
-            bx = r00 * vx + r10 * vy + r20 * vz
-            by = r01 * vx + r11 * vy + r21 * vz
-            bz = r02 * vx + r12 * vy + r22 * vz
-            ox, oy, oz = s.omega_flu_rad_s.tolist() if six_dof else self._omega(s).tolist()
-            ax, ay, az, amx, amy, amz = self._aero.loads(
-                bx, by, bz, ox, oy, oz, rho, sound, h.mass.cg_from_nose_m, self._motor_on())
-            fx, fy, fz = fx + ax, fy + ay, fz + az
-            if p.mode != "1dof":
-                mx, my, mz = mx + amx, my + amy, mz + amz
-        ex = r00 * fx + r01 * fy + r02 * fz
-        ey = r10 * fx + r11 * fy + r12 * fz
-        ez = r20 * fx + r21 * fy + r22 * fz - m * g
-        cds = self._chute_area_m2(t_s) if self._any_deployed else 0.0
-        if cds > 0.0:
-            k = 0.5 * rho * cds * math.sqrt(vx * vx + vy * vy + vz * vz)
-            ex, ey, ez = ex - k * vx, ey - k * vy, ez - k * vz
+        fx0, fy0, fz0 = h.thrust_n + h.acs_f[0], h.acs_f[1], h.acs_f[2]
+        mx0, my0, mz0 = h.acs_m
+        air = self._fast_air.at
+        grav = p.gravity
+        g_const = grav.g0_m_s2 if grav.model == "constant" else None
+        site = p.atmosphere.launch_altitude_m
+        wind = None if (self._calm or p.mode != "6dof") else self._wind.velocity_enu
+        aero = None if self._aero is None else self._aero.bind(h.mass.cg_from_nose_m,
+                                                              self._motor_on())
+        moments = p.mode != "1dof"
+        chutes = self._chute_area_m2 if self._any_deployed else None
+        sqrt = math.sqrt
+
+        def loads(t: float, y: list[float]) -> tuple[float, float, float, float, float, float]:
+            _, _, z, vx, vy, vz, qw, qx, qy, qz, wx, wy, wz = y
+            rho, sound, _ = air(z)
+            g = g_const if g_const is not None else gravity_m_s2(grav, site + z)
+            # R(q) row by row (rigid_body.rotation_entries, written out: the hot path)
+            r00 = 1.0 - 2.0 * (qy * qy + qz * qz)
+            r01 = 2.0 * (qx * qy - qw * qz)
+            r02 = 2.0 * (qx * qz + qw * qy)
+            r10 = 2.0 * (qx * qy + qw * qz)
+            r11 = 1.0 - 2.0 * (qx * qx + qz * qz)
+            r12 = 2.0 * (qy * qz - qw * qx)
+            r20 = 2.0 * (qx * qz - qw * qy)
+            r21 = 2.0 * (qy * qz + qw * qx)
+            r22 = 1.0 - 2.0 * (qx * qx + qy * qy)
+            if wind is not None:
+                ux, uy, uz = wind(t, max(z, 0.0)).tolist()
+                vx, vy, vz = vx - ux, vy - uy, vz - uz
+            fx, fy, fz, mx, my, mz = fx0, fy0, fz0, mx0, my0, mz0
+            if aero is not None:
+                ax, ay, az, amx, amy, amz = aero(
+                    r00 * vx + r10 * vy + r20 * vz, r01 * vx + r11 * vy + r21 * vz,
+                    r02 * vx + r12 * vy + r22 * vz, wx, wy, wz, rho, sound)
+                fx, fy, fz = fx + ax, fy + ay, fz + az
+                if moments:
+                    mx, my, mz = mx + amx, my + amy, mz + amz
+            ex = r00 * fx + r01 * fy + r02 * fz
+            ey = r10 * fx + r11 * fy + r12 * fz
+            ez = r20 * fx + r21 * fy + r22 * fz - m * g
+            if chutes is not None:
+                cds = chutes(t)
+                if cds > 0.0:
+                    k = 0.5 * rho * cds * sqrt(vx * vx + vy * vy + vz * vz)
+                    ex, ey, ez = ex - k * vx, ey - k * vy, ez - k * vz
+            return ex, ey, ez, mx, my, mz
+
+        return loads
+
+    def _rates_6dof(self) -> Callable[[float, list[float]], tuple[float, ...]]:
+        """The 6-DOF rates of a packed state (``rigid_body.rates_6dof``; on the rail
+        ``rail.constrained_rates``) with this step's loads."""
+        loads = self._held_loads
+        body = self.held.body
+        if self.on_rail:
+            m = body.mass_kg
+            d = tuple(self._rail_dir.tolist())
+
+            def on_rail(t: float, y: list[float]) -> tuple[float, ...]:
+                ex, ey, ez, _, _, _ = loads(t, y)
+                return rail.constrained_rates(y, ex, ey, ez, m, d)
+
+            return on_rail
+
+        def free(t: float, y: list[float]) -> tuple[float, ...]:
+            return rb.rates_6dof(y, *loads(t, y), body)
+
+        return free
+
+    def _packed(self, s: Any) -> list[float]:
+        """A typed state as the 13 floats of a 6-DOF one (1-DOF: vertical, at the rail's
+        attitude, no rotation; 3-DOF attitude: at the pad, at rest)."""
+        if isinstance(s, rb.RigidBodyState):
+            return s.packed.tolist()
+        if isinstance(s, rb.VerticalState):
+            return [0.0, 0.0, s.height_m, 0.0, 0.0, s.velocity_up_m_s,
+                    *self._q0.tolist(), 0.0, 0.0, 0.0]
+        return [0.0] * 6 + s.attitude_wxyz.tolist() + s.omega_flu_rad_s.tolist()
+
+    def _force_moment(self, t_s: float, s: Any) -> tuple[tuple[float, float, float],
+                                                        tuple[float, float, float]]:
+        """Total force (ENU) and moment about the CG (FLU) at a typed state."""
+        ex, ey, ez, mx, my, mz = self._held_loads(t_s, self._packed(s))
         return (ex, ey, ez), (mx, my, mz)
 
     def _motor_on(self) -> bool:
@@ -605,25 +531,34 @@ class Vehicle(Component):
         fraction of its peak (a weak vapour tail flies the coast on power-off drag)."""
         return self.held.thrust_n > 0.0 and not self._burned_out
 
-    def _observe(self, t_s: float, s: Any) -> dict[str, Any]:
-        """Air, wind and aero quantities at a state (for the published messages)."""
+    def _observe(self, t_s: float, y: list[float], accel: tuple[float, float, float]
+                 ) -> _Truth:
+        """Air, wind and aero quantities at a packed state (for the sensors and messages)."""
         p = self.params
-        z = self._height(s)
-        air = self._air(z)
+        _, _, z, vx, vy, vz, qw, qx, qy, qz, _, _, _ = y
+        air = self._fast_air.state(z)
         g = gravity_m_s2(p.gravity, p.atmosphere.launch_altitude_m + z)
-        r = rb.quat_to_matrix(self._attitude(s))
-        wind = self._wind_enu(t_s, z)
-        v_air = self._velocity_enu(s) - wind
+        r = rb.rotation_entries(qw, qx, qy, qz)
+        if self._calm or p.mode != "6dof":
+            wind = (0.0, 0.0, 0.0)
+            v_air = (vx, vy, vz)
+        else:
+            wind = tuple(self._wind.velocity_enu(t_s, max(z, 0.0)).tolist())
+            v_air = (vx - wind[0], vy - wind[1], vz - wind[2])
         coeffs = None
         if self._aero is not None:
-            bx, by, bz = (r.T @ v_air).tolist()
-            coeffs = self._aero.coefficients(bx, by, bz, air.speed_of_sound_m_s,
-                                             self.held.mass.cg_from_nose_m,
-                                             self._motor_on())
-        return {"air": air, "g": g, "wind": wind, "v_air": v_air, "aero": coeffs,
-                "chute_area": self._chute_area_m2(t_s), "rotation": r}
+            ux, uy, uz = v_air
+            coeffs = self._aero.coefficients(
+                r[0] * ux + r[3] * uy + r[6] * uz, r[1] * ux + r[4] * uy + r[7] * uz,
+                r[2] * ux + r[5] * uy + r[8] * uz, air.speed_of_sound_m_s,
+                self.held.mass.cg_from_nose_m, self._motor_on())
+        chutes = self._chute_area_m2(t_s) if self._any_deployed else 0.0
+        return _Truth(accel, air, g, wind, v_air, coeffs, chutes, r)
 
     def _rate(self, t_s: float, s: Any) -> Any:
+        if isinstance(s, rb.RigidBodyState):
+            return rb.RigidBodyRate(*np.split(np.array(self._rate6(t_s, s.packed.tolist())),
+                                              [3, 6, 10]))
         force, moment = self._force_moment(t_s, s)
         body = self.held.body
         if isinstance(s, rb.VerticalState):
@@ -632,11 +567,7 @@ class Vehicle(Component):
                     not self.launched or self.on_rail):
                 return rb.VerticalRate(0.0, 0.0)
             return rb.vertical_derivative(t_s, s, f_up, body.mass_kg)
-        if isinstance(s, rb.AttitudeState):
-            return rb.attitude_derivative(t_s, s, moment, body)
-        if self.on_rail:
-            return rail.constrained_rate(s, np.array(force), body.mass_kg, self._rail_dir)
-        return rb.derivative(t_s, s, force, moment, body)
+        return rb.attitude_derivative(t_s, s, moment, body)
 
     # --- stepping ------------------------------------------------------------------------
 
@@ -646,6 +577,7 @@ class Vehicle(Component):
         for msgs in self._sensor_msgs.values():
             msgs.clear()
         self._apply_inputs(inputs)
+        self._bind_loads()
         t_s = ns_to_s(t_ns)
         if self._k == 0:
             self._sample_sensors(t_ns, self.state)
@@ -665,15 +597,28 @@ class Vehicle(Component):
         t0_ns = round(t0_s * NS_PER_S)
         span_ns = round((t1_s - t0_s) * NS_PER_S)
         s = self.state
+        six_dof = isinstance(s, rb.RigidBodyState)
         for i in range(n):
             t = t0_s + i * dt
-            nxt = rk4_step(self._rate, t, s, dt)
+            if six_dof:   # RK4 on the packed floats (models.integrator.rk4_step_floats)
+                k1 = self._k1
+                self._k1 = None
+                if k1 is None or k1[0] != t or k1[1] is not s:
+                    k1 = None
+                nxt = rb.RigidBodyState.from_packed(rb.projected_packed(rk4_step_floats(
+                    self._rate6, t, s.packed.tolist(), dt, None if k1 is None else k1[2])))
+            else:
+                nxt = rk4_step(self._rate, t, s, dt)
+            on_rail = self.on_rail
             if self._transitions(t, dt, s, nxt):
                 s = self.state
                 self._sample_sensors(t0_ns + span_ns * (i + 1) // n, s)
                 break
             s = nxt
             self.state = s
+            if six_dof and on_rail and not self.on_rail:
+                self._bound_key = None   # off the rail: free flight
+                self._bind_loads()
             self._sample_sensors(t0_ns + span_ns * (i + 1) // n, s)
 
     def _transitions(self, t: float, dt: float, s0: Any, s1: Any) -> bool:
@@ -728,112 +673,118 @@ class Vehicle(Component):
     # --- outputs -------------------------------------------------------------------------
 
     def _sample_sensors(self, t_ns: int, s: Any) -> None:
-        if not (self._imu or self._baro or self._gps):
+        imu, baro, gps = self._imu, self._baro, self._gps
+        if not ((imu is not None and imu.due(t_ns)) or (baro is not None and baro.due(t_ns))
+                or (gps is not None and gps.due(t_ns))):
             return
-        due = [x for x in (self._imu, self._baro, self._gps) if x is not None and x.due(t_ns)]
-        if not due:
-            return
-        t_s = ns_to_s(t_ns)
-        accel, info = self._truth(t_s, s)
-        if self._imu is not None:
-            f = rb.rotate_to_body(self._attitude(s), accel + np.array([0, 0, info["g"]]))
-            self._sensor_msgs[topics.IMU] += self._imu.samples(
-                t_ns, specific_force_flu_m_s2=f, omega_flu_rad_s=self._omega(s))
-        if self._baro is not None:
-            self._sensor_msgs[topics.BARO] += self._baro.samples(
-                t_ns, pressure_pa=info["air"].pressure_pa)
-        if self._gps is not None:
-            self._sensor_msgs[topics.GPS] += self._gps.samples(
+        truth = self._truth(ns_to_s(t_ns), s)
+        if imu is not None:
+            ax, ay, az = truth.accel_enu_m_s2
+            az += truth.gravity_m_s2
+            r = truth.rotation   # specific force in the body frame: R^T (a - g)
+            f = (r[0] * ax + r[3] * ay + r[6] * az, r[1] * ax + r[4] * ay + r[7] * az,
+                 r[2] * ax + r[5] * ay + r[8] * az)
+            self._sensor_msgs[topics.IMU] += imu.samples(
+                t_ns, specific_force_flu_m_s2=f, omega_flu_rad_s=self._omega(s).tolist())
+        if baro is not None:
+            self._sensor_msgs[topics.BARO] += baro.samples(
+                t_ns, pressure_pa=truth.air.pressure_pa)
+        if gps is not None:
+            self._sensor_msgs[topics.GPS] += gps.samples(
                 t_ns, position_enu_m=self._position_enu(s))
 
-    def _truth(self, t_s: float, s: Any) -> tuple[np.ndarray, dict[str, Any]]:
-        """Acceleration (ENU) and ``_observe`` at a state, computed once per (time, state)
-        within a step: the sensors sampled at the step's end and the outputs share them."""
+    def _truth(self, t_s: float, s: Any) -> _Truth:
+        """``_observe`` at a state with its acceleration, computed once per (time, state)
+        within a step: the sensors sampled at the step's end and the outputs share it. The
+        6-DOF rate evaluated here is kept as the next RK4 step's first stage (``_k1``)."""
         memo = self._truth_memo
         if memo is not None and memo[0] == t_s and memo[1] is s:
-            return memo[2], memo[3]
-        accel = np.zeros(3) if self.landed else self._velocity_rate(t_s, s)
-        info = self._observe(t_s, s)
-        self._truth_memo = (t_s, s, accel, info)
-        return accel, info
-
-    def _velocity_rate(self, t_s: float, s: Any) -> np.ndarray:
-        rate = self._rate(t_s, s)
-        if isinstance(rate, rb.RigidBodyRate):
-            return rate.acceleration_enu_m_s2
-        if isinstance(rate, rb.VerticalRate):
-            return np.array([0.0, 0.0, rate.acceleration_up_m_s2])
-        return np.zeros(3)
+            return memo[2]
+        y = self._packed(s)
+        if self.landed:
+            accel = (0.0, 0.0, 0.0)
+        elif isinstance(s, rb.RigidBodyState):
+            rate = self._rate6(t_s, y)
+            self._k1 = (t_s, s, rate)
+            accel = (rate[3], rate[4], rate[5])
+        else:
+            rate = self._rate(t_s, s)
+            up = rate.acceleration_up_m_s2 if isinstance(rate, rb.VerticalRate) else 0.0
+            accel = (0.0, 0.0, up)
+        truth = self._observe(t_s, y, accel)
+        self._truth_memo = (t_s, s, truth)
+        return truth
 
     def _outputs(self, t_ns: int) -> Outputs:
         s = self.state
-        t_s = ns_to_s(t_ns)
-        accel, info = self._truth(t_s, s)
-        q = self._attitude(s)
-        r = info["rotation"]
-        v = self._velocity_enu(s)
-        pos = self._position_enu(s)
+        truth = self._truth(ns_to_s(t_ns), s)
+        px, py, pz, vx, vy, vz, qw, qx, qy, qz, wx, wy, wz = self._packed(s)
+        r = truth.rotation
         h = self.held
-        ms = h.mass
-        air = info["air"]
-        aero = info["aero"]
-        airspeed = float(np.linalg.norm(info["v_air"]))
+        air = truth.air
+        aero = truth.aero
+        accel = truth.accel_enu_m_s2
+        wind = truth.wind_enu_m_s
+        ux, uy, uz = truth.air_velocity_enu_m_s
+        airspeed = math.sqrt(ux * ux + uy * uy + uz * uz)
         odom = {
-            "header": header(t_ns, "world"),
+            "header": {"stamp": t_ns, "frame_id": "world"},
             "child_frame_id": "base_link",
-            "pose": {"pose": {"position": _vec(pos),
-                              "orientation": {"x": float(q[1]), "y": float(q[2]),
-                                              "z": float(q[3]), "w": float(q[0])}},
+            "pose": {"pose": {"position": {"x": px, "y": py, "z": pz},
+                              "orientation": {"x": qx, "y": qy, "z": qz, "w": qw}},
                      "covariance": [0.0] * 36},
-            "twist": {"twist": {"linear": _vec(r.T @ v), "angular": _vec(self._omega(s))},
+            "twist": {"twist": {"linear": {"x": r[0] * vx + r[3] * vy + r[6] * vz,
+                                           "y": r[1] * vx + r[4] * vy + r[7] * vz,
+                                           "z": r[2] * vx + r[5] * vy + r[8] * vz},
+                                "angular": {"x": wx, "y": wy, "z": wz}},
                       "covariance": [0.0] * 36},
         }
-        mass_msg = {"header": header(t_ns, "base_link"), **self._mass_fields}
-        mach = airspeed / air.speed_of_sound_m_s
+        if isinstance(s, rb.RigidBodyState):
+            dx, dy, dz = self._rail_dir_floats
+            travel = px * dx + py * dy + pz * dz   # rail.distance_along_m
+        else:
+            travel = pz
+        drogue, main = self._chutes[DROGUE], self._chutes[MAIN]
         env = {
-            "header": header(t_ns, "world"),
-            "altitude_agl_m": float(pos[2]),
-            "altitude_asl_m": self.params.atmosphere.launch_altitude_m + float(pos[2]),
+            "header": {"stamp": t_ns, "frame_id": "world"},
+            "altitude_agl_m": pz,
+            "altitude_asl_m": self.params.atmosphere.launch_altitude_m + pz,
             "ambient_pressure_pa": air.pressure_pa,
             "density_kg_m3": air.density_kg_m3,
             "temperature_k": air.temperature_k,
             "speed_of_sound_m_s": air.speed_of_sound_m_s,
-            "gravity_m_s2": info["g"],
-            "wind_east_m_s": float(info["wind"][0]),
-            "wind_north_m_s": float(info["wind"][1]),
-            "wind_up_m_s": float(info["wind"][2]),
+            "gravity_m_s2": truth.gravity_m_s2,
+            "wind_east_m_s": wind[0],
+            "wind_north_m_s": wind[1],
+            "wind_up_m_s": wind[2],
             "airspeed_m_s": airspeed,
-            "mach": mach,
+            "mach": airspeed / air.speed_of_sound_m_s,
             "dynamic_pressure_pa": 0.5 * air.density_kg_m3 * airspeed * airspeed,
             "angle_of_attack_rad": aero[1] if aero else 0.0,
             "drag_coefficient": aero[2] if aero else 0.0,
             "cp_from_nose_m": aero[3] if aero else math.nan,
-            "cg_from_nose_m": ms.cg_from_nose_m,
+            "cg_from_nose_m": h.mass.cg_from_nose_m,
             "static_margin_cal": aero[4] if aero else math.nan,
             "thrust_n": h.thrust_n,
-            "acceleration_east_m_s2": float(accel[0]),
-            "acceleration_north_m_s2": float(accel[1]),
-            "acceleration_up_m_s2": float(accel[2]),
-            "distance_along_rail_m": self._rail_travel(),
+            "acceleration_east_m_s2": accel[0],
+            "acceleration_north_m_s2": accel[1],
+            "acceleration_up_m_s2": accel[2],
+            "distance_along_rail_m": min(travel, self.params.rail.length_m),
             "on_rail": self.on_rail,
             "landed": self.landed,
-            "drogue_deployed": bool(self._chutes[DROGUE] and self._chutes[DROGUE].deployed),
-            "main_deployed": bool(self._chutes[MAIN] and self._chutes[MAIN].deployed),
-            "parachute_drag_area_m2": info["chute_area"],
+            "drogue_deployed": drogue is not None and drogue.deployed,
+            "main_deployed": main is not None and main.deployed,
+            "parachute_drag_area_m2": truth.chute_area_m2,
         }
-        out: Outputs = {topics.ODOM: [odom], topics.MASS: [mass_msg],
+        out: Outputs = {topics.ODOM: [odom],
+                        topics.MASS: [{"header": {"stamp": t_ns, "frame_id": "base_link"},
+                                       **self._mass_fields}],
                         topics.ENVIRONMENT: [env]}
         for name, msgs in self._sensor_msgs.items():
             out[name] = list(msgs)
-        out[topics.SIM_EVENTS] = [{"header": header(t_ns), "name": n, "detail": d}
-                                  for n, d in self._events]
+        out[topics.SIM_EVENTS] = [{"header": {"stamp": t_ns, "frame_id": ""}, "name": n,
+                                   "detail": d} for n, d in self._events]
         return out
-
-    def _rail_travel(self) -> float:
-        s = self.state
-        if isinstance(s, rb.RigidBodyState):
-            return min(rail.distance_along_m(s, self._rail_dir), self.params.rail.length_m)
-        return min(self._height(), self.params.rail.length_m)
 
     def finished(self) -> bool:
         return self.landed

@@ -4,18 +4,24 @@ Step k (time t_k) feeds each component everything published during step k-1 on t
 it subscribes, exactly as the lockstep graph does (``nodes/lockstep.py``), so for the same
 scenario and seed the batch engine records the same messages and gives the same summary.
 It is the engine for sweeps, Monte Carlo and optimisation.
+
+Messages are canonicalised (``hybrid_sitl.messages.canonical``: what the graph's ROS round
+trip gives) unless their component declares ``canonical_outputs``; with the environment
+variable ``HYBRID_SITL_CHECK_MESSAGES=1`` (the test suite sets it) those are canonicalised
+too and any difference stops the run with :class:`NonCanonicalMessage`.
 """
 
 from __future__ import annotations
 
+import os
 import time
-from collections import defaultdict
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
+from functools import partial
 from typing import Any
 
 from hybrid_sitl import topics
-from hybrid_sitl.components.base import Component, header
+from hybrid_sitl.components.base import Component
 from hybrid_sitl.components.registry import ORDER, component_class
 from hybrid_sitl.engine.conductor import Conductor, RunParams, SimClockParams
 from hybrid_sitl.engine.record import Record
@@ -25,6 +31,20 @@ from hybrid_sitl.summary import summarize
 from hybrid_sitl.timebase import ns_to_s
 
 EVENT_TOPICS = (topics.FC_EVENTS, topics.SIM_EVENTS)
+CHECK_ENV = "HYBRID_SITL_CHECK_MESSAGES"
+
+
+class NonCanonicalMessage(RuntimeError):
+    """A component that declares ``canonical_outputs`` published a message that is not."""
+
+
+def _checked(node: str, topic: str, typename: str, raw: dict[str, Any]) -> dict[str, Any]:
+    msg = canonical(typename, raw)
+    if msg != raw:
+        diff = sorted(k for k in set(msg) | set(raw) if msg.get(k) != raw.get(k))
+        raise NonCanonicalMessage(f"{node} declares canonical_outputs but its {topic} "
+                                  f"message differs from canonical({typename}) in {diff}")
+    return raw
 
 
 @dataclass(frozen=True, slots=True)
@@ -85,28 +105,47 @@ def run_batch(scenario: Mapping[str, Any], *, seed: int | None = None,
     records: list[Record] = []
     previous: dict[str, list[dict[str, Any]]] = {}
     # per component: its published topics with their types, looked up once
-    plan = [(comp, comp.subscribes, [(name, topics.topic(name).type) for name in comp.publishes],
-             f"/{comp.name}") for comp in comps]
+    check = os.environ.get(CHECK_ENV) == "1"
+    # per component: its inputs, its published topics (with their types and how a message
+    # becomes what the graph delivers), looked up once
+    plan = []
+    for comp in comps:
+        node = f"/{comp.name}"
+        pubs = []
+        for name in comp.publishes:
+            typename = topics.topic(name).type
+            if not comp.canonical_outputs:
+                convert: Callable[[dict[str, Any]], dict[str, Any]] | None = partial(
+                    canonical, typename)
+            elif check:
+                convert = partial(_checked, node, name, typename)
+            else:
+                convert = None
+            pubs.append((name, convert))
+        plan.append((comp, comp.subscribes, pubs, node))
+    empty: list[dict[str, Any]] = []
+    append = records.append
     wall0 = time.perf_counter()
     step = 0
     while True:
         t_ns = conductor.time_ns(step)
-        records.append(Record(topics.CLOCK_TOPIC, t_ns, {"clock": t_ns}))
-        current: dict[str, list[dict[str, Any]]] = defaultdict(list)
+        append(Record(topics.CLOCK_TOPIC, t_ns, {"clock": t_ns}))
+        current: dict[str, list[dict[str, Any]]] = {}
         for comp, subscribes, publishes, node in plan:
-            inputs = {name: previous.get(name, []) for name in subscribes}
-            outputs = comp.step(t_ns, inputs)
-            for name, typename in publishes:
+            outputs = comp.step(t_ns, {name: previous.get(name, empty) for name in subscribes})
+            for name, convert in publishes:
                 raws = outputs.get(name)
                 if not raws:
                     continue
-                msgs = current[name]
-                for raw in raws:
-                    msg = canonical(typename, raw)   # what the graph's ROS round trip gives
-                    msgs.append(msg)
-                    records.append(Record(name, t_ns, msg))
-            records.append(Record(topics.STEP_DONE, t_ns, {
-                "header": header(t_ns), "node": node, "step": step}))
+                msgs = list(raws) if convert is None else [convert(raw) for raw in raws]
+                if name in current:
+                    current[name] = current[name] + msgs
+                else:
+                    current[name] = msgs
+                for msg in msgs:
+                    append(Record(name, t_ns, msg))
+            append(Record(topics.STEP_DONE, t_ns, {
+                "header": {"stamp": t_ns, "frame_id": ""}, "node": node, "step": step}))
         conductor.observe_events(step, (m["name"] for name in EVENT_TOPICS
                                         for m in current.get(name, ())))
         if progress is not None and step % 200 == 0:

@@ -51,6 +51,7 @@ __all__ = [
     "US76",
     "AtmosphereParams",
     "AtmosphereState",
+    "FastAtmosphere",
     "AtmosphereTable",
     "atmosphere",
     "geopotential_altitude_m",
@@ -234,3 +235,56 @@ def atmosphere(params: AtmosphereParams, height_above_launch_m: float) -> Atmosp
 def table_for(params: AtmosphereParams) -> AtmosphereTable:
     """The layer table ``params.model`` names (for gravity_m_s2 consistent with it)."""
     return _TABLES[params.model]
+
+
+class FastAtmosphere:
+    """:func:`atmosphere` in floats for the integrator's hot path.
+
+    The layer bases (temperature, pressure) come from the reference model itself, evaluated
+    once at each base; inside a layer the same laws apply (models/atmosphere.py docstring:
+    gradient ``p = p_b (T / T_b)^(-g0 / (a R))``, isothermal ``p = p_b exp(-g0 dh / (R T_b))``
+    in geopotential altitude). Above the model's top: vacuum. Tested equal to the
+    reference to 1e-12 relative (tests/unit/vehicle/test_vehicle_component.py).
+    """
+
+    def __init__(self, params: AtmosphereParams) -> None:
+        tab = table_for(params)
+        self.r_earth = tab.earth_radius_m
+        self.gas = tab.gas_constant_j_kg_k
+        self.g_over_r = tab.g0_m_s2 / tab.gas_constant_j_kg_k
+        self.gamma_r = tab.gamma * tab.gas_constant_j_kg_k
+        self.bases = list(tab.base_geopotential_m)
+        self.lapse = list(tab.lapse_k_per_m)
+        self.site = params.launch_altitude_m
+        self.offset = params.temperature_offset_k
+        self.t_base, self.p_base = [], []
+        for h in self.bases:
+            z = self.r_earth * h / (self.r_earth - h)
+            st = layered_atmosphere(tab, min(z, MAX_ALTITUDE_M), self.offset)
+            self.t_base.append(st.temperature_k)
+            self.p_base.append(st.pressure_pa)
+        self.top = atmosphere(params, MAX_ALTITUDE_M - params.launch_altitude_m)
+
+    def at(self, height_m: float) -> tuple[float, float, float]:
+        """(density, speed of sound, pressure) at a height above the launch site."""
+        z = self.site + height_m
+        if z > MAX_ALTITUDE_M:
+            return 0.0, self.top.speed_of_sound_m_s, 0.0
+        h = self.r_earth * z / (self.r_earth + z)
+        i = max(bisect.bisect_right(self.bases, h) - 1, 0)
+        dh = h - self.bases[i]
+        lapse = self.lapse[i]
+        tb = self.t_base[i]
+        if lapse == 0.0:
+            t, p = tb, self.p_base[i] * math.exp(-self.g_over_r * dh / tb)
+        else:
+            t = tb + lapse * dh
+            p = self.p_base[i] * (t / tb) ** (-self.g_over_r / lapse)
+        return p / (self.gas * t), math.sqrt(self.gamma_r * t), p
+
+    def state(self, height_m: float) -> AtmosphereState:
+        """The full state (with temperature) at a height above the launch site; above the
+        model's top, vacuum at the top's temperature."""
+        rho, sound, p = self.at(height_m)
+        t = self.top.temperature_k if rho == 0.0 else sound * sound / self.gamma_r
+        return AtmosphereState(p, rho, t, sound)

@@ -18,12 +18,12 @@ intermediate stages, which keeps the scheme exactly RK4 (fourth-order) for smoot
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from typing import Protocol, Self, TypeVar
 
 from hybrid_sitl.models.errors import require_positive
 
-__all__ = ["OdeState", "euler_step", "integrate", "rk4_step"]
+__all__ = ["OdeState", "euler_step", "integrate", "rk4_step", "rk4_step_floats"]
 
 R_contra = TypeVar("R_contra", contravariant=True)
 S = TypeVar("S", bound="OdeState")
@@ -53,6 +53,25 @@ def rk4_step(derivative: Callable[[float, S], R], t_s: float, state: S, dt_s: fl
     out = (state.advanced(k1, sixth).advanced(k2, 2.0 * sixth)
            .advanced(k3, 2.0 * sixth).advanced(k4, sixth))
     return out.projected()
+
+
+def rk4_step_floats(derivative: Callable[[float, list[float]], Sequence[float]], t_s: float,
+                    state: list[float], dt_s: float, k1: Sequence[float] | None = None
+                    ) -> list[float]:
+    """:func:`rk4_step` on a state packed as floats (a typed state's ``packed`` list): the
+    same scheme, for the hot paths where building typed stages costs more than the
+    arithmetic. ``k1``, if given, is ``derivative(t_s, state)`` already evaluated (by the
+    caller, for its own use). No projection: the caller applies its state type's (e.g.
+    ``rigid_body.projected_packed``)."""
+    half = 0.5 * dt_s
+    if k1 is None:
+        k1 = derivative(t_s, state)
+    k2 = derivative(t_s + half, [y + half * k for y, k in zip(state, k1, strict=True)])
+    k3 = derivative(t_s + half, [y + half * k for y, k in zip(state, k2, strict=True)])
+    k4 = derivative(t_s + dt_s, [y + dt_s * k for y, k in zip(state, k3, strict=True)])
+    sixth = dt_s / 6.0
+    return [y + sixth * (a + 2.0 * (b + c) + d)
+            for y, a, b, c, d in zip(state, k1, k2, k3, k4, strict=True)]
 
 
 def euler_step(derivative: Callable[[float, S], R], t_s: float, state: S, dt_s: float) -> S:

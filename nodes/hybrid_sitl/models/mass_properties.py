@@ -183,10 +183,15 @@ def cylinder_inertia_kg_m2(mass_kg: float, outer_radius_m: float, length_m: floa
 
     I_xx = m (R^2 + r^2) / 2, I_yy = I_zz = m (3 (R^2 + r^2) + L^2) / 12.
     """
-    r2 = outer_radius_m ** 2 + inner_radius_m ** 2
-    axial = 0.5 * mass_kg * r2
-    trans = mass_kg * (3.0 * r2 + length_m ** 2) / 12.0
+    axial, trans = _cylinder(mass_kg, outer_radius_m, length_m, inner_radius_m)
     return np.diag([axial, trans, trans])
+
+
+def _cylinder(mass_kg: float, outer_radius_m: float, length_m: float,
+              inner_radius_m: float = 0.0) -> tuple[float, float]:
+    """(I_xx, I_yy = I_zz) of ``cylinder_inertia_kg_m2``."""
+    r2 = outer_radius_m ** 2 + inner_radius_m ** 2
+    return 0.5 * mass_kg * r2, mass_kg * (3.0 * r2 + length_m ** 2) / 12.0
 
 
 def parallel_axis_kg_m2(mass_kg: float, offset_flu_m: np.ndarray) -> np.ndarray:
@@ -244,17 +249,22 @@ def mass_properties(params: MassParams, *, liquid_n2o_kg: float, liquid_density_
 
     r_out = 0.5 * p.grain_outer_diameter_m
     r_in = min(max(0.5 * float(grain_port_diameter_m), 0.0), r_out)
+    # The propellant parts: (mass, CG from the nose, own I_xx, own I_yy = I_zz). Every
+    # offset from the CG is axial, so the parallel-axis term m (|d|^2 E - d d^T)
+    # (parallel_axis_kg_m2) is m d_x^2 on I_yy and I_zz only.
     parts = [
-        (p.dry_mass_kg, p.dry_cg_from_nose_m, p.dry_inertia_kg_m2()),
-        (m_l, x_l, cylinder_inertia_kg_m2(m_l, tank_r, col)),
-        (m_v, x_v, cylinder_inertia_kg_m2(m_v, tank_r, p.tank_length_m)),
-        (m_g, p.grain_centre_from_nose_m,
-         cylinder_inertia_kg_m2(m_g, r_out, p.grain_length_m, r_in)),
+        (m_l, x_l, *_cylinder(m_l, tank_r, col)),
+        (m_v, x_v, *_cylinder(m_v, tank_r, p.tank_length_m)),
+        (m_g, p.grain_centre_from_nose_m, *_cylinder(m_g, r_out, p.grain_length_m, r_in)),
     ]
-    mass = sum(m for m, _, _ in parts)
-    cg = sum(m * x for m, x, _ in parts) / mass
-    inertia = np.zeros((3, 3))
-    for m, x, i_own in parts:
+    mass = p.dry_mass_kg + sum(m for m, _, _, _ in parts)
+    cg = (p.dry_mass_kg * p.dry_cg_from_nose_m + sum(m * x for m, x, _, _ in parts)) / mass
+    axial = p.dry_ixx_kg_m2
+    trans = p.dry_mass_kg * (cg - p.dry_cg_from_nose_m) ** 2   # added to I_yy and I_zz
+    for m, x, i_axial, i_trans in parts:
         if m > 0.0:
-            inertia += i_own + parallel_axis_kg_m2(m, _axial(x, cg))
+            axial += i_axial
+            trans += i_trans + m * (cg - x) ** 2
+    inertia = _tensor(axial, p.dry_iyy_kg_m2 + trans, p.dry_izz_kg_m2 + trans,
+                      p.dry_ixy_kg_m2, p.dry_ixz_kg_m2, p.dry_iyz_kg_m2)
     return MassState(mass, cg, inertia, propellant, col, x_l if col > 0 else math.nan)

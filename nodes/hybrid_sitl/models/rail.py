@@ -25,8 +25,8 @@ from hybrid_sitl.models.rigid_body import (
     quat_from_elevation_azimuth,
 )
 
-__all__ = ["RailParams", "constrained_rate", "distance_along_m", "rail_direction_enu",
-           "rail_exit_crossing"]
+__all__ = ["RailParams", "constrained_rate", "constrained_rates", "distance_along_m",
+           "rail_direction_enu", "rail_exit_crossing"]
 
 _ZERO3 = np.zeros(3)
 _ZERO4 = np.zeros(4)
@@ -68,16 +68,28 @@ def distance_along_m(state: RigidBodyState, direction_enu: np.ndarray) -> float:
 def constrained_rate(state: RigidBodyState, force_enu_n: np.ndarray, mass_kg: float,
                      direction_enu: np.ndarray) -> RigidBodyRate:
     """Rates of a vehicle on the rail: motion along ``direction_enu`` only, no rotation."""
-    s = float(state.position_enu_m @ direction_enu)
-    v = float(state.velocity_enu_m_s @ direction_enu)
-    a = float(force_enu_n @ direction_enu) / mass_kg
+    fx, fy, fz = np.asarray(force_enu_n, float).tolist()
+    y = constrained_rates(state.packed.tolist(), fx, fy, fz, mass_kg,
+                          tuple(np.asarray(direction_enu, float).tolist()))
+    return RigidBodyRate(velocity_enu_m_s=y[0:3], acceleration_enu_m_s2=y[3:6],
+                         attitude_rate_wxyz_per_s=_ZERO4,
+                         angular_acceleration_flu_rad_s2=_ZERO3)
+
+
+def constrained_rates(y: list[float] | tuple[float, ...], fx: float, fy: float, fz: float,
+                      mass_kg: float, direction_enu: tuple[float, float, float]
+                      ) -> tuple[float, ...]:
+    """``constrained_rate`` on a packed 6-DOF state (13 floats, see
+    ``rigid_body.rates_6dof``) for the force components (ENU): the 13 rates, in floats."""
+    dx, dy, dz = direction_enu
+    s = y[0] * dx + y[1] * dy + y[2] * dz
+    v = y[3] * dx + y[4] * dy + y[5] * dz
+    a = (fx * dx + fy * dy + fz * dz) / mass_kg
     if s <= 0.0 and v <= 0.0 and a < 0.0:
         a = 0.0   # resting on the pad
         v = 0.0
-    return RigidBodyRate(velocity_enu_m_s=v * direction_enu,
-                         acceleration_enu_m_s2=a * direction_enu,
-                         attitude_rate_wxyz_per_s=_ZERO4,
-                         angular_acceleration_flu_rad_s2=_ZERO3)
+    return (v * dx, v * dy, v * dz, a * dx, a * dy, a * dz,
+            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
 
 
 def rail_exit_crossing(before: RigidBodyState, after: RigidBodyState,

@@ -45,13 +45,16 @@ __all__ = [
     "attitude_derivative",
     "derivative",
     "kinetic_energy_j",
+    "projected_packed",
     "quat_from_axis_angle",
     "quat_from_elevation_azimuth",
     "quat_multiply",
     "quat_to_matrix",
     "quaternion_rate",
+    "rates_6dof",
     "rotate_to_body",
     "rotate_to_world",
+    "rotation_entries",
     "vertical_derivative",
 ]
 
@@ -73,11 +76,14 @@ def quat_multiply(p: np.ndarray, q: np.ndarray) -> np.ndarray:
 def quat_to_matrix(q: np.ndarray) -> np.ndarray:
     """Rotation matrix R(q) (body -> world) of a unit (w, x, y, z) quaternion."""
     w, x, y, z = q.tolist() if isinstance(q, np.ndarray) else q
-    return np.array([
-        [1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y - w * z), 2.0 * (x * z + w * y)],
-        [2.0 * (x * y + w * z), 1.0 - 2.0 * (x * x + z * z), 2.0 * (y * z - w * x)],
-        [2.0 * (x * z - w * y), 2.0 * (y * z + w * x), 1.0 - 2.0 * (x * x + y * y)],
-    ])
+    return np.array(rotation_entries(w, x, y, z)).reshape(3, 3)
+
+
+def rotation_entries(w: float, x: float, y: float, z: float) -> tuple[float, ...]:
+    """The nine entries of R(q), row by row, for a unit quaternion given as floats."""
+    return (1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y - w * z), 2.0 * (x * z + w * y),
+            2.0 * (x * y + w * z), 1.0 - 2.0 * (x * x + z * z), 2.0 * (y * z - w * x),
+            2.0 * (x * z - w * y), 2.0 * (y * z + w * x), 1.0 - 2.0 * (x * x + y * y))
 
 
 def quat_from_axis_angle(axis: np.ndarray, angle_rad: float) -> np.ndarray:
@@ -115,9 +121,23 @@ def rotate_to_body(q: np.ndarray, v_enu: np.ndarray) -> np.ndarray:
 
 
 def _normalised(q: np.ndarray) -> np.ndarray:
-    n = math.sqrt(float(q @ q))
-    q = q / n
-    return q if q[0] >= 0.0 else -q
+    return np.array(_unit_quaternion(*q.tolist()))
+
+
+def _unit_quaternion(w: float, x: float, y: float, z: float
+                     ) -> tuple[float, float, float, float]:
+    """(w, x, y, z) scaled to unit norm, sign chosen so that w >= 0 (the same rotation)."""
+    n = math.sqrt(w * w + x * x + y * y + z * z)
+    if w < 0.0:
+        n = -n
+    return w / n, x / n, y / n, z / n
+
+
+def projected_packed(y: list[float]) -> list[float]:
+    """A packed 6-DOF state (position, velocity, quaternion, rates: 13 floats) with a unit
+    quaternion, as :meth:`RigidBodyState.projected` (the float integrator's projection)."""
+    y[6:10] = _unit_quaternion(y[6], y[7], y[8], y[9])
+    return y
 
 
 def _vec3(name: str, v: object) -> np.ndarray:
@@ -142,20 +162,24 @@ class BodyMass:
     def __post_init__(self) -> None:
         require_positive("mass_kg", self.mass_kg)
         inertia = np.asarray(self.inertia_flu_kg_m2, dtype=float)
-        require(inertia.shape == (3, 3)
-                and float(np.max(np.abs(inertia - inertia.T))) <= 1e-9 * float(
-                    np.max(np.abs(inertia)) + 1e-300),
-                "inertia_flu_kg_m2", inertia.tolist(), "must be a symmetric 3x3 matrix")
-        try:
-            np.linalg.cholesky(inertia)
-        except np.linalg.LinAlgError:
-            raise ParameterError("inertia_flu_kg_m2", inertia.tolist(),
-                                 "must be positive definite") from None
+        require(inertia.shape == (3, 3), "inertia_flu_kg_m2", inertia.tolist(),
+                "must be a symmetric 3x3 matrix")
+        (a, b, c), (d, e, f), (g, h, i) = rows = inertia.tolist()
+        scale = max(abs(x) for row in rows for x in row) + 1e-300
+        require(max(abs(b - d), abs(c - g), abs(f - h)) <= 1e-9 * scale,
+                "inertia_flu_kg_m2", rows, "must be a symmetric 3x3 matrix")
+        # Sylvester's criterion on the leading minors; the inverse from the adjugate.
+        minor2 = a * e - b * d
+        det = a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g)
+        if not (a > 0.0 and minor2 > 0.0 and det > 0.0 and math.isfinite(det)):
+            raise ParameterError("inertia_flu_kg_m2", rows, "must be positive definite")
+        inverse = ((e * i - f * h) / det, (c * h - b * i) / det, (b * f - c * e) / det,
+                   (f * g - d * i) / det, (a * i - c * g) / det, (c * d - a * f) / det,
+                   (d * h - e * g) / det, (b * g - a * h) / det, minor2 / det)
         object.__setattr__(self, "inertia_flu_kg_m2", inertia)
-        object.__setattr__(self, "inverse_inertia_flu", np.linalg.inv(inertia))
-        object.__setattr__(self, "inertia_rows", tuple(map(tuple, inertia.tolist())))
-        object.__setattr__(self, "inverse_rows",
-                           tuple(map(tuple, self.inverse_inertia_flu.tolist())))
+        object.__setattr__(self, "inverse_inertia_flu", np.array(inverse).reshape(3, 3))
+        object.__setattr__(self, "inertia_rows", tuple(map(tuple, rows)))
+        object.__setattr__(self, "inverse_rows", (inverse[0:3], inverse[3:6], inverse[6:9]))
 
 
 # --- 6-DOF ---------------------------------------------------------------------------------
@@ -189,9 +213,13 @@ class RigidBodyState:
 
     def projected(self) -> RigidBodyState:
         """The same state with a unit quaternion."""
-        y = self.packed.copy()
-        y[6:10] = _normalised(self.attitude_wxyz)
-        return _fast_state(y)
+        return _fast_state(np.array(projected_packed(self.packed.tolist())))
+
+    @classmethod
+    def from_packed(cls, y: list[float] | np.ndarray) -> RigidBodyState:
+        """The state of 13 packed floats (position, velocity, attitude, rates), trusted to
+        be finite (the integrator's own output): no validation."""
+        return _fast_state(np.array(y, dtype=float))
 
     def rotation(self) -> np.ndarray:
         """R(q): body (FLU) -> world (ENU)."""
@@ -295,13 +323,22 @@ def derivative(t_s: float, state: RigidBodyState, force_enu_n: np.ndarray | tupl
     """6-DOF rates for the total force (world) and moment about the CG (body); force and
     moment are any 3-sequences of floats."""
     del t_s
-    y = state.packed.tolist()
     fx, fy, fz = force_enu_n
+    mx, my, mz = moment_flu_nm
+    return _fast_rate(np.array(rates_6dof(state.packed.tolist(), fx, fy, fz, mx, my, mz,
+                                          mass)))
+
+
+def rates_6dof(y: list[float] | tuple[float, ...], fx: float, fy: float, fz: float,
+               mx: float, my: float, mz: float, mass: BodyMass) -> tuple[float, ...]:
+    """``derivative`` on a packed state (13 floats: position, velocity, quaternion, body
+    rates) for the force (ENU) and moment (FLU) components; the 13 rates in the same order.
+    Floats throughout: this is the 6-DOF integrator's hot path."""
     m = mass.mass_kg
-    w = y[10:13]
-    return _fast_rate(np.array([
-        *y[3:6], fx / m, fy / m, fz / m, *_quaternion_rate(y[6:10], w),
-        *_angular_acceleration(w, tuple(moment_flu_nm), mass)]))
+    w = (y[10], y[11], y[12])
+    return (y[3], y[4], y[5], fx / m, fy / m, fz / m,
+            *_quaternion_rate((y[6], y[7], y[8], y[9]), w),
+            *_angular_acceleration(w, (mx, my, mz), mass))
 
 
 def kinetic_energy_j(state: RigidBodyState, mass: BodyMass) -> float:

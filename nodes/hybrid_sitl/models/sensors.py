@@ -72,9 +72,18 @@ def _vec(v: np.ndarray) -> dict[str, float]:
     return {"x": float(v[0]), "y": float(v[1]), "z": float(v[2])}
 
 
-def _floats3(v: Any) -> list[float]:
+def _floats3(v: Any) -> list[float] | tuple[float, ...]:
     """Three floats from a 3-vector (numpy array or sequence)."""
-    return v.tolist() if isinstance(v, np.ndarray) else [float(x) for x in v]
+    if isinstance(v, np.ndarray):
+        return v.tolist()
+    if type(v) in (tuple, list) and all(type(x) is float for x in v):
+        return v
+    return [float(x) for x in v]
+
+
+def _clip(x: float, limit: float) -> float:
+    """``x`` limited to the measurement range [-limit, limit]."""
+    return -limit if x < -limit else (limit if x > limit else x)
 
 
 def _diag9(variances: Any) -> list[float]:
@@ -164,27 +173,30 @@ class Imu(_Scheduled):
         if stamp is None:
             return None
         p = self.params
-        n = self._rng.standard_normal(12).tolist()
+        n0, n1, n2, n3, n4, n5, n6, n7, n8, n9, n10, n11 = self._rng.standard_normal(
+            12).tolist()
         aw, gw = self._accel_walk, self._gyro_walk
-        ab = self._accel_bias = [b + aw * x for b, x in zip(self._accel_bias, n[0:3],
-                                                            strict=True)]
-        gb = self._gyro_bias = [b + gw * x for b, x in zip(self._gyro_bias, n[3:6],
-                                                           strict=True)]
+        b0, b1, b2 = self._accel_bias
+        b0, b1, b2 = b0 + aw * n0, b1 + aw * n1, b2 + aw * n2   # bias random walk
+        self._accel_bias = [b0, b1, b2]
+        c0, c1, c2 = self._gyro_bias
+        c0, c1, c2 = c0 + gw * n3, c1 + gw * n4, c2 + gw * n5
+        self._gyro_bias = [c0, c1, c2]
         a_std, g_std = self.accel_noise_std_m_s2, self.gyro_noise_std_rad_s
         a_lim, g_lim = p.accel_range_m_s2, p.gyro_range_rad_s
-        accel = [min(max(f + b + a_std * x, -a_lim), a_lim)
-                 for f, b, x in zip(_floats3(specific_force_flu_m_s2), ab, n[6:9], strict=True)]
-        gyro = [min(max(w + b + g_std * x, -g_lim), g_lim)
-                for w, b, x in zip(_floats3(omega_flu_rad_s), gb, n[9:12], strict=True)]
-        orientation_cov = [0.0] * 9
-        orientation_cov[0] = -1.0
+        fx, fy, fz = _floats3(specific_force_flu_m_s2)
+        wx, wy, wz = _floats3(omega_flu_rad_s)
         return {
-            "header": header(stamp, p.frame_id),
+            "header": {"stamp": stamp, "frame_id": p.frame_id},
             "orientation": {"x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0},
-            "orientation_covariance": orientation_cov,
-            "angular_velocity": {"x": gyro[0], "y": gyro[1], "z": gyro[2]},
+            "orientation_covariance": [-1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            "angular_velocity": {"x": _clip(wx + c0 + g_std * n9, g_lim),
+                                 "y": _clip(wy + c1 + g_std * n10, g_lim),
+                                 "z": _clip(wz + c2 + g_std * n11, g_lim)},
             "angular_velocity_covariance": list(self._gyro_cov),
-            "linear_acceleration": {"x": accel[0], "y": accel[1], "z": accel[2]},
+            "linear_acceleration": {"x": _clip(fx + b0 + a_std * n6, a_lim),
+                                    "y": _clip(fy + b1 + a_std * n7, a_lim),
+                                    "z": _clip(fz + b2 + a_std * n8, a_lim)},
             "linear_acceleration_covariance": list(self._accel_cov),
         }
 

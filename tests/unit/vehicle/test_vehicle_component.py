@@ -11,8 +11,9 @@ import pytest
 
 from hybrid_sitl import topics
 from hybrid_sitl.components.base import header
-from hybrid_sitl.components.vehicle import ThrusterLayout, Vehicle, VehicleParams, _FastAero
+from hybrid_sitl.components.vehicle import ThrusterLayout, Vehicle, VehicleParams
 from hybrid_sitl.models.aero import AeroParams, aero_loads
+from hybrid_sitl.models.aero_tables import TabulatedAero
 from hybrid_sitl.models.atmosphere import AtmosphereParams, atmosphere
 from hybrid_sitl.models.errors import ModelWarning, ParameterError
 from hybrid_sitl.models.gravity import GravityParams
@@ -278,7 +279,7 @@ def test_fast_aero_equals_aero_loads(source: str) -> None:
         kw = dict(cn_source="table", table_mach=(0.0, 0.5, 1.5), table_cn_alpha_per_rad=(
             10.0, 11.0, 8.0), table_cp_from_nose_m=(1.5, 1.52, 1.4))
     ap = aero_params(**kw)
-    fast = _FastAero(ap)
+    fast = TabulatedAero(ap)
     rng = np.random.default_rng(1)
     cases = [rng.normal([150, 0, 0], [120, 20, 20]) for _ in range(50)]
     cases += [np.array([400.0, 5.0, -3.0]), np.array([1000.0, 20.0, 10.0]),
@@ -349,10 +350,10 @@ def test_params_build_from_yaml_mapping() -> None:
 
 @pytest.mark.parametrize("model", ["us76", "anderson_vt"])
 def test_fast_air_equals_the_atmosphere_model(model: str) -> None:
-    from hybrid_sitl.components.vehicle import _FastAir
+    from hybrid_sitl.models.atmosphere import FastAtmosphere
 
     ap = AtmosphereParams(model=model, launch_altitude_m=1400.0, temperature_offset_k=5.0)
-    fast = _FastAir(ap)
+    fast = FastAtmosphere(ap)
     for z in np.concatenate([np.linspace(-1000.0, 120_000.0, 301), [9600.0, 10_000.0]]):
         ref = atmosphere(ap, float(z))
         rho, sound, p = fast.at(float(z))
