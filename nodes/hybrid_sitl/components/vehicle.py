@@ -55,7 +55,7 @@ import math
 import warnings
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any, ClassVar, Literal
+from typing import Any, ClassVar, Literal, NamedTuple
 
 import numpy as np
 
@@ -170,8 +170,7 @@ class _Held:
     fuel_kg: float = 0.0
 
 
-@dataclass(frozen=True, slots=True)
-class _Truth:
+class _Truth(NamedTuple):
     """What the sensors and the published messages see at one (time, state)."""
 
     accel_enu_m_s2: tuple[float, float, float]
@@ -628,6 +627,8 @@ class Vehicle(Component):
         if isinstance(s0, rb.AttitudeState):
             return False
         z0, z1 = self._height(s0), self._height(s1)
+        if self.launched and not self.on_rail and z1 > 0.0 and self._past_apogee:
+            return False   # descending in the air: nothing to locate (the common case)
         v0, v1 = self._velocity_enu(s0), self._velocity_enu(s1)
         if not self.launched and z1 > 0.0:
             self.launched = True
@@ -650,7 +651,7 @@ class Vehicle(Component):
             z_top = _hermite_peak(z0, z1, v0[2], v1[2], dt)
             self._event("APOGEE", t + f * dt, z_top,
                         float(np.linalg.norm(v0 + f * (v1 - v0))))
-        if self.launched:
+        if self.launched and z1 <= 0.0:
             td = ground.touchdown(t, dt, self._position_enu(s0), v0, self._position_enu(s1), v1)
             if td is not None:
                 self._land(td, s1)

@@ -38,10 +38,26 @@ class NonCanonicalMessage(RuntimeError):
     """A component that declares ``canonical_outputs`` published a message that is not."""
 
 
+def _same(a: Any, b: Any) -> bool:
+    """Equal values of the same types all the way down (1 and 1.0, or a numpy float and a
+    float, print differently: a graph consumer would see the float)."""
+    if type(a) is not type(b):
+        return False
+    if type(a) is dict:
+        return a.keys() == b.keys() and all(_same(v, b[k]) for k, v in a.items())
+    if type(a) is list:
+        return len(a) == len(b) and all(_same(x, y) for x, y in zip(a, b, strict=True))
+    return a is b or a == b or (a != a and b != b)   # NaN is NaN
+
+
 def _checked(node: str, topic: str, typename: str, raw: dict[str, Any]) -> dict[str, Any]:
-    msg = canonical(typename, raw)
-    if msg != raw:
-        diff = sorted(k for k in set(msg) | set(raw) if msg.get(k) != raw.get(k))
+    try:
+        msg = canonical(typename, raw)
+    except (KeyError, TypeError, ValueError) as exc:
+        raise NonCanonicalMessage(f"{node} declares canonical_outputs but its {topic} "
+                                  f"message is not a {typename}: {exc}") from None
+    if not _same(msg, raw):
+        diff = sorted(k for k in set(msg) | set(raw) if not _same(msg.get(k), raw.get(k)))
         raise NonCanonicalMessage(f"{node} declares canonical_outputs but its {topic} "
                                   f"message differs from canonical({typename}) in {diff}")
     return raw
@@ -125,11 +141,13 @@ def run_batch(scenario: Mapping[str, Any], *, seed: int | None = None,
         plan.append((comp, comp.subscribes, pubs, node))
     empty: list[dict[str, Any]] = []
     append = records.append
+    clock_topic, step_done = topics.CLOCK_TOPIC, topics.STEP_DONE
+    time_ns, is_last = conductor.time_ns, conductor.is_last
     wall0 = time.perf_counter()
     step = 0
     while True:
-        t_ns = conductor.time_ns(step)
-        append(Record(topics.CLOCK_TOPIC, t_ns, {"clock": t_ns}))
+        t_ns = time_ns(step)
+        append(Record(clock_topic, t_ns, {"clock": t_ns}))
         current: dict[str, list[dict[str, Any]]] = {}
         for comp, subscribes, publishes, node in plan:
             outputs = comp.step(t_ns, {name: previous.get(name, empty) for name in subscribes})
@@ -144,13 +162,14 @@ def run_batch(scenario: Mapping[str, Any], *, seed: int | None = None,
                     current[name] = msgs
                 for msg in msgs:
                     append(Record(name, t_ns, msg))
-            append(Record(topics.STEP_DONE, t_ns, {
+            append(Record(step_done, t_ns, {
                 "header": {"stamp": t_ns, "frame_id": ""}, "node": node, "step": step}))
-        conductor.observe_events(step, (m["name"] for name in EVENT_TOPICS
-                                        for m in current.get(name, ())))
+        for name in EVENT_TOPICS:
+            if name in current:
+                conductor.observe_events(step, [m["name"] for m in current[name]])
         if progress is not None and step % 200 == 0:
             progress(ns_to_s(t_ns))
-        if conductor.is_last(step):
+        if is_last(step):
             break
         previous = current
         step += 1

@@ -2,14 +2,15 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import Any
+from typing import Any, NamedTuple
 
 
-@dataclass(frozen=True, slots=True)
-class Record:
-    """One message on one topic, as a core dict (see ``hybrid_sitl.components.base``)."""
+class Record(NamedTuple):
+    """One message on one topic, as a core dict (see ``hybrid_sitl.components.base``).
+
+    A named tuple (immutable, typed fields): the batch engine makes a dozen per bus step.
+    """
 
     topic: str
-    t_ns: int               # log time = sim time the message was published at
+    t_ns: int               # log time = sim time the message was published at [ns]
     msg: dict[str, Any]

@@ -19,7 +19,8 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
-from typing import Protocol, Self, TypeVar
+from functools import cache
+from typing import Any, Protocol, Self, TypeVar
 
 from hybrid_sitl.models.errors import require_positive
 
@@ -63,15 +64,32 @@ def rk4_step_floats(derivative: Callable[[float, list[float]], Sequence[float]],
     arithmetic. ``k1``, if given, is ``derivative(t_s, state)`` already evaluated (by the
     caller, for its own use). No projection: the caller applies its state type's (e.g.
     ``rigid_body.projected_packed``)."""
+    stage, combine = _kernels(len(state))
     half = 0.5 * dt_s
     if k1 is None:
         k1 = derivative(t_s, state)
-    k2 = derivative(t_s + half, [y + half * k for y, k in zip(state, k1, strict=True)])
-    k3 = derivative(t_s + half, [y + half * k for y, k in zip(state, k2, strict=True)])
-    k4 = derivative(t_s + dt_s, [y + dt_s * k for y, k in zip(state, k3, strict=True)])
-    sixth = dt_s / 6.0
-    return [y + sixth * (a + 2.0 * (b + c) + d)
-            for y, a, b, c, d in zip(state, k1, k2, k3, k4, strict=True)]
+    k2 = derivative(t_s + half, stage(state, k1, half))
+    k3 = derivative(t_s + half, stage(state, k2, half))
+    k4 = derivative(t_s + dt_s, stage(state, k3, dt_s))
+    return combine(state, k1, k2, k3, k4, dt_s / 6.0)
+
+
+@cache
+def _kernels(n: int) -> tuple[Callable[..., list[float]], Callable[..., list[float]]]:
+    """For states of ``n`` floats: ``stage(y, k, h) = y + h k`` and ``combine(y, k1, k2,
+    k3, k4, h6) = y + h6 (k1 + 2 (k2 + k3) + k4)``, compiled once with the loop written out
+    (three times faster than a comprehension over ``zip`` on 13 floats)."""
+    ys, ks = [f"y{i}" for i in range(n)], [f"k{i}" for i in range(n)]
+    unpack = f"    {', '.join(ys)}, = y\n"
+    src = ("def stage(y, k, h):\n" + unpack + f"    {', '.join(ks)}, = k\n"
+           f"    return [{', '.join(f'y{i} + h * k{i}' for i in range(n))}]\n"
+           "def combine(y, a, b, c, d, h6):\n" + unpack
+           + "".join(f"    {', '.join(f'{v}{i}' for i in range(n))}, = {v}\n" for v in "abcd")
+           + "    return [" + ", ".join(f"y{i} + h6 * (a{i} + 2.0 * (b{i} + c{i}) + d{i})"
+                                       for i in range(n)) + "]\n")
+    env: dict[str, Any] = {}
+    exec(compile(src, f"<rk4 kernels n={n}>", "exec"), env)  # noqa: S102 - our own source
+    return env["stage"], env["combine"]
 
 
 def euler_step(derivative: Callable[[float, S], R], t_s: float, state: S, dt_s: float) -> S:

@@ -9,7 +9,7 @@ import pytest
 
 from hybrid_sitl.models import rigid_body as rb
 from hybrid_sitl.models.errors import ParameterError
-from hybrid_sitl.models.integrator import euler_step, integrate, rk4_step
+from hybrid_sitl.models.integrator import euler_step, integrate, rk4_step, rk4_step_floats
 
 
 def _free(state, mass: rb.BodyMass, force=None, moment=None):
@@ -113,6 +113,42 @@ def test_rk4_is_fourth_order_and_euler_first() -> None:
         errs[name] = e[0] / e[1]
     assert 14.0 < errs["rk4"] < 18.0
     assert 1.8 < errs["euler"] < 2.2
+
+
+def test_float_rk4_equals_typed_rk4_on_6dof() -> None:
+    """``rk4_step_floats`` on the packed 13 floats with ``rates_6dof`` (the vehicle's hot
+    path) is the typed ``rk4_step`` with ``derivative``: same states to round-off over 2 s
+    of a tumbling body under a force and a moment; with ``k1`` supplied, bit-identical to
+    evaluating it."""
+    mass = rb.BodyMass(3.0, np.array([[2.0, 0.1, 0.0], [0.1, 3.0, 0.2], [0.0, 0.2, 4.0]]))
+    force, moment = (1.0, -2.0, -29.4), (0.3, -0.1, 0.05)
+    q = rb.quat_from_axis_angle(np.array([1.0, 2.0, 0.5]), 0.7)
+    s = rb.RigidBodyState(np.array([1.0, 2.0, 3.0]), np.array([5.0, -1.0, 20.0]), q,
+                          np.array([1.0, 2.0, -0.5]))
+    y = s.packed.tolist()
+
+    def rate(_t, yy):
+        return rb.rates_6dof(yy, *force, *moment, mass)
+
+    h = 0.01
+    for _ in range(200):
+        s = rk4_step(lambda t, x: rb.derivative(t, x, force, moment, mass), 0.0, s, h)
+        k1 = rate(0.0, y)
+        with_k1 = rk4_step_floats(rate, 0.0, y, h, k1)
+        assert with_k1 == rk4_step_floats(rate, 0.0, y, h)
+        y = rb.projected_packed(with_k1)
+    np.testing.assert_allclose(y, s.packed, rtol=1e-12, atol=1e-12)
+
+
+def test_body_mass_inverse_and_definiteness() -> None:
+    """The float adjugate inverse equals numpy's; a semi-definite tensor is refused."""
+    inertia = np.array([[2.0, 0.1, -0.3], [0.1, 3.0, 0.2], [-0.3, 0.2, 4.0]])
+    body = rb.BodyMass(1.0, inertia)
+    np.testing.assert_allclose(body.inverse_inertia_flu, np.linalg.inv(inertia), rtol=1e-14)
+    np.testing.assert_allclose(np.array(body.inverse_rows), np.linalg.inv(inertia),
+                               rtol=1e-14)
+    with pytest.raises(ParameterError, match="positive definite"):
+        rb.BodyMass(1.0, np.diag([1.0, 1.0, 0.0]))
 
 
 def test_attitude_mode_matches_6dof_rotation() -> None:
