@@ -29,12 +29,12 @@ Parameters (``Motor.Params``)
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, ClassVar, Literal
 
 from hybrid_sitl import topics
-from hybrid_sitl.components.base import Component, Inputs, Outputs, component_rng, header, latest
+from hybrid_sitl.components.base import Component, Inputs, Outputs, component_rng, header
 from hybrid_sitl.models import acs_thruster as acs
 from hybrid_sitl.models import chamber as chamber_model
 from hybrid_sitl.models import grain as grain_model
@@ -164,6 +164,9 @@ class Motor(Component):
     publishes: ClassVar[tuple[str, ...]] = (topics.MOTOR_STATE, topics.THRUSTER_STATE,
                                             topics.CHAMBER_PRESSURE)
     Params: ClassVar[type] = MotorParams
+    # Every message is built with all its fields, in .msg order, as Python scalars and
+    # lists (tests/unit/motor/test_motor_component.py checks it against canonical()).
+    canonical_outputs: ClassVar[bool] = True
 
     def __init__(self, params: MotorParams, seed: int = 0,
                  table: thermochem.ThermoTable | None = None) -> None:
@@ -190,7 +193,12 @@ class Motor(Component):
         self._sensor_rng = component_rng(self.seed, "motor.chamber_pressure")
         self._acs_rng = component_rng(self.seed, "motor.acs")
         self._next_sample_s = 0.0
-        self._sensor = pt.initial_state(p.default_ambient_pressure_pa)
+        sp = p.chamber_pressure_sensor
+        sensor = pt.initial_state(p.default_ambient_pressure_pa)
+        self._sensor_pa, self._sensor_rate_pa_s = sensor.pressure_pa, sensor.rate_pa_s
+        self._sensor_update: dict[float, tuple[float, ...]] = {}     # by step [s]
+        self._sample_period_s = 1.0 / sp.rate_hz
+        self._sample_variance_pa2 = float(sp.noise_std_pa ** 2)
         self._thrusters = [acs.ThrusterState() for _ in range(p.acs.count)]
         self._burnt_through = False
         self._was_lit = False
@@ -205,30 +213,30 @@ class Motor(Component):
 
     # --- step ------------------------------------------------------------------------------
     def step(self, t_ns: int, inputs: Inputs) -> Outputs:
-        p: MotorParams = self.params
         t_s = ns_to_s(t_ns)
         dt = t_s - self._t_s
-        env = latest(inputs, topics.ENVIRONMENT)
-        if env is not None:
-            self._ambient_pa = float(env["ambient_pressure_pa"])
-        feed = latest(inputs, topics.FEED_STATE)
-        if feed is not None:
-            self._ox_flow = max(float(feed["oxidiser_mass_flow_kg_s"]), 0.0)
+        env = inputs.get(topics.ENVIRONMENT)           # the latest message of each topic
+        if env:
+            self._ambient_pa = float(env[-1]["ambient_pressure_pa"])
+        feed = inputs.get(topics.FEED_STATE)
+        if feed:
+            self._ox_flow = max(float(feed[-1]["oxidiser_mass_flow_kg_s"]), 0.0)
         for cmd in inputs.get(topics.IGNITER_CMD, ()):
             self._ignition = ign.command(self._ignition, bool(cmd["fire"]))
         for cmd in inputs.get(topics.THRUSTER_CMD, ()):
             self._command_thrusters(list(cmd["on"]), self._t_s)
         if dt > 0.0:
-            if p.mode == "chamber":
+            if self._curve is None:
                 self._advance_chamber(dt)
             else:
                 self._advance_curve(dt)
+            self._advance_sensor(self.chamber_pressure_pa(), dt)
         self._t_s = t_s
-        out: Outputs = {topics.MOTOR_STATE: [self._motor_msg(t_ns)],
+        motor_msg = self._chamber_msg(t_ns) if self._curve is None else self._curve_msg(t_ns)
+        out: Outputs = {topics.MOTOR_STATE: [motor_msg],
                         topics.THRUSTER_STATE: [self._thruster_msg(t_ns)]}
-        samples = self._samples(t_ns, max(dt, 0.0))
-        if samples:
-            out[topics.CHAMBER_PRESSURE] = samples
+        if t_s + 1e-12 >= self._next_sample_s:
+            out[topics.CHAMBER_PRESSURE] = [self._sample(t_ns, t_s)]
         return out
 
     def _advance_chamber(self, dt: float) -> None:
@@ -306,11 +314,8 @@ class Motor(Component):
                 self._ignition_t_s = self._t_s + dt
         if self._ignition_t_s is not None:
             t_rel = self._t_s + dt - self._ignition_t_s
-            thrust = self._curve.thrust_at(t_rel)
-            self._impulse = self._curve.impulse_to(t_rel)
-            self._thrust = thrust
-            self._fuel_burned = self._curve.propellant_mass_kg - \
-                self._curve.propellant_left_kg(t_rel)
+            self._thrust, self._impulse, left_kg = self._curve.state_at(t_rel)
+            self._fuel_burned = self._curve.propellant_mass_kg - left_kg
 
     # --- thrusters -------------------------------------------------------------------------
     def _command_thrusters(self, on: list[Any], t_s: float) -> None:
@@ -323,15 +328,18 @@ class Motor(Component):
                            for s, v in zip(self._thrusters, on, strict=True)]
 
     def _thruster_msg(self, t_ns: int) -> dict[str, Any]:
+        if not self._thrusters:
+            return {"header": header(t_ns, "base_link"), "on": [], "thrust_n": [],
+                    "chamber_pressure_pa": [], "mass_flow_kg_s": []}
         p: MotorParams = self.params
         outs = [acs.output(acs.chamber_pressure_pa(s, self._t_s, self._ambient_pa),
                            self._ambient_pa, s.steady_pressure_pa, p.acs.thruster)
                 for s in self._thrusters]
         return {"header": header(t_ns, "base_link"),
-                "on": [s.on for s in self._thrusters],
-                "thrust_n": [o.thrust_n for o in outs],
-                "chamber_pressure_pa": [o.chamber_pressure_pa for o in outs],
-                "mass_flow_kg_s": [o.mass_flow_kg_s for o in outs]}
+                "on": [bool(s.on) for s in self._thrusters],
+                "thrust_n": [float(o.thrust_n) for o in outs],
+                "chamber_pressure_pa": [float(o.chamber_pressure_pa) for o in outs],
+                "mass_flow_kg_s": [float(o.mass_flow_kg_s) for o in outs]}
 
     # --- messages --------------------------------------------------------------------------
     def chamber_pressure_pa(self) -> float:
@@ -340,83 +348,116 @@ class Motor(Component):
             return self._chamber.pressure_pa
         return self._ambient_pa
 
-    def _motor_msg(self, t_ns: int) -> dict[str, Any]:
-        p: MotorParams = self.params
-        msg = {f.name: 0.0 for f in fields(MotorStateFields)}
-        msg.update(header=header(t_ns), burning=self._ignition.lit,
-                   ignited=self._ignition_t_s is not None, burnt_through=self._burnt_through,
-                   thrust_curve_mode=p.mode == "thrust_curve",
-                   igniter_burning=self._ignition.igniter_burning(p.ignition),
-                   nozzle_regime=nozzle_model.REGIME_NO_FLOW,
-                   ambient_pressure_pa=self._ambient_pa, chamber_pressure_pa=self._ambient_pa,
-                   thrust_n=self._thrust, total_impulse_ns=self._impulse,
-                   fuel_burned_kg=self._fuel_burned, oxidiser_mass_flow_kg_s=self._ox_flow,
-                   oxidiser_burned_kg=self._ox_burned, exit_pressure_pa=self._ambient_pa)
-        if p.mode == "thrust_curve":
-            assert self._curve is not None
-            msg["propellant_mass_kg"] = self._curve.propellant_mass_kg - self._fuel_burned
-            return msg
-        assert p.grain is not None
-        st = self._chamber
-        msg.update(chamber_pressure_pa=st.pressure_pa, port_diameter_m=2.0 * st.port_radius_m,
-                   grain_mass_kg=grain_model.fuel_mass_kg(p.grain, st.port_radius_m))
-        msg["propellant_mass_kg"] = msg["grain_mass_kg"]
-        if self._last is not None:
-            last, props = self._last, self._last.props
-            eta = p.chamber.combustion_efficiency
-            msg.update(fuel_mass_flow_kg_s=last.fuel_mass_flow_kg_s,
-                       nozzle_mass_flow_kg_s=last.nozzle.mass_flow_kg_s,
-                       regression_rate_m_s=last.regression_rate_m_s,
-                       of_ratio=last.of_ratio if math.isfinite(last.of_ratio) else 0.0,
-                       chamber_temperature_k=props.temperature_k, gamma=props.gamma,
-                       molar_mass_kg_mol=props.molar_mass_kg_mol,
-                       c_star_m_s=eta * props.c_star_m_s,
-                       thrust_coefficient=last.nozzle.thrust_coefficient,
-                       exit_pressure_pa=last.nozzle.exit_pressure_pa,
-                       exit_mach=last.nozzle.exit_mach, nozzle_regime=last.nozzle.regime)
-            if not self._ignition.lit:
-                msg["fuel_mass_flow_kg_s"] = 0.0
-                msg["regression_rate_m_s"] = 0.0
+    def _curve_msg(self, t_ns: int) -> dict[str, Any]:
+        """/motor/state in thrust-curve mode: no chamber (its pressure is the ambient's)."""
+        assert self._curve is not None
+        ambient_pa, ignition = self._ambient_pa, self._ignition
+        msg = _CURVE_MOTOR_STATE.copy()
+        msg["header"] = header(t_ns)
+        msg["ignited"] = self._ignition_t_s is not None
+        msg["burning"] = ignition.lit
+        msg["igniter_burning"] = ignition.igniter_burning(self.params.ignition)
+        msg["burnt_through"] = self._burnt_through
+        msg["chamber_pressure_pa"] = msg["ambient_pressure_pa"] = ambient_pa
+        msg["exit_pressure_pa"] = ambient_pa
+        msg["thrust_n"] = self._thrust
+        msg["total_impulse_ns"] = self._impulse
+        msg["oxidiser_mass_flow_kg_s"] = self._ox_flow
+        msg["propellant_mass_kg"] = self._curve.propellant_mass_kg - self._fuel_burned
+        msg["fuel_burned_kg"] = self._fuel_burned
+        msg["oxidiser_burned_kg"] = self._ox_burned
         return msg
 
-    def _samples(self, t_ns: int, dt_s: float) -> list[dict[str, Any]]:
-        """Chamber pressure transducer (models/pressure_transducer.py: second-order tube lag,
-        bias, seeded noise) advanced over the step, sampled at its own rate."""
+    def _chamber_msg(self, t_ns: int) -> dict[str, Any]:
+        """/motor/state in chamber mode; the gas and nozzle fields stay 0 (exit pressure the
+        ambient's) until the chamber has first been integrated, the fuel flow and
+        regression rate are 0 while not lit."""
+        p: MotorParams = self.params
+        assert p.grain is not None
+        st, last = self._chamber, self._last
+        grain_kg = float(grain_model.fuel_mass_kg(p.grain, st.port_radius_m))
+        msg = _IDLE_MOTOR_STATE.copy()
+        msg.update(header=header(t_ns), ignited=self._ignition_t_s is not None,
+                   burning=self._ignition.lit, burnt_through=self._burnt_through,
+                   igniter_burning=self._ignition.igniter_burning(p.ignition),
+                   ambient_pressure_pa=self._ambient_pa,
+                   chamber_pressure_pa=float(st.pressure_pa),
+                   exit_pressure_pa=self._ambient_pa, thrust_n=float(self._thrust),
+                   total_impulse_ns=float(self._impulse),
+                   fuel_burned_kg=float(self._fuel_burned),
+                   oxidiser_mass_flow_kg_s=self._ox_flow,
+                   oxidiser_burned_kg=float(self._ox_burned),
+                   port_diameter_m=float(2.0 * st.port_radius_m), grain_mass_kg=grain_kg,
+                   propellant_mass_kg=grain_kg)
+        if last is not None:
+            props, nozzle = last.props, last.nozzle
+            eta = p.chamber.combustion_efficiency
+            msg.update(nozzle_mass_flow_kg_s=float(nozzle.mass_flow_kg_s),
+                       of_ratio=float(last.of_ratio) if math.isfinite(last.of_ratio) else 0.0,
+                       chamber_temperature_k=float(props.temperature_k),
+                       gamma=float(props.gamma),
+                       molar_mass_kg_mol=float(props.molar_mass_kg_mol),
+                       c_star_m_s=float(eta * props.c_star_m_s),
+                       thrust_coefficient=float(nozzle.thrust_coefficient),
+                       exit_pressure_pa=float(nozzle.exit_pressure_pa),
+                       exit_mach=float(nozzle.exit_mach), nozzle_regime=int(nozzle.regime))
+            if self._ignition.lit:
+                msg.update(fuel_mass_flow_kg_s=float(last.fuel_mass_flow_kg_s),
+                           regression_rate_m_s=float(last.regression_rate_m_s))
+        return msg
+
+    def _sample(self, t_ns: int, t_s: float) -> dict[str, Any]:
+        """One chamber pressure transducer reading (models/pressure_transducer.py: lagged
+        pressure + bias + seeded noise, ``pt.reading``), due at ``t_s``; the next is due one
+        sample period later."""
         sp: pt.TransducerParams = self.params.chamber_pressure_sensor
-        self._sensor = pt.advance(self._sensor, self.chamber_pressure_pa(), dt_s, sp)
-        t_s = ns_to_s(t_ns)
-        out = []
-        if t_s + 1e-12 >= self._next_sample_s:
-            value = pt.reading(self._sensor, sp, self._sensor_rng)
-            out.append({"header": header(t_ns, "chamber"), "fluid_pressure": value,
-                        "variance": sp.noise_std_pa ** 2})
-            while self._next_sample_s <= t_s + 1e-12:
-                self._next_sample_s += 1.0 / sp.rate_hz
-        return out
+        noise = self._sensor_rng.normal(0.0, sp.noise_std_pa) if sp.noise_std_pa > 0.0 else 0.0
+        value = float(self._sensor_pa + sp.bias_pa + noise)
+        while self._next_sample_s <= t_s + 1e-12:
+            self._next_sample_s += self._sample_period_s
+        return {"header": header(t_ns, "chamber"), "fluid_pressure": value,
+                "variance": self._sample_variance_pa2}
+
+    def _advance_sensor(self, true_pressure_pa: float, dt_s: float) -> None:
+        """The transducer's lag (``pt.advance``) over ``dt_s`` > 0 with the true pressure
+        held at ``true_pressure_pa``, its coefficients cached per step size.
+
+        The transducer is linear: sensed pressure y and rate v follow
+        ``y' = a_yy y + a_yv v + b_y u``, ``v' = a_vy y + a_vv v + b_v u`` for the input u
+        held over the step. The six coefficients are pt.advance's own results for unit
+        states and input (exact: the other terms are products with zero), so this gives
+        its numbers bit for bit without its per-call numpy scalars.
+        """
+        coeffs = self._sensor_update.get(dt_s)
+        if coeffs is None:
+            sp: pt.TransducerParams = self.params.chamber_pressure_sensor
+            unit_y = pt.advance(pt.TransducerState(1.0, 0.0), 0.0, dt_s, sp)
+            unit_v = pt.advance(pt.TransducerState(0.0, 1.0), 0.0, dt_s, sp)
+            unit_u = pt.advance(pt.TransducerState(0.0, 0.0), 1.0, dt_s, sp)
+            coeffs = (float(unit_y.pressure_pa), float(unit_v.pressure_pa),
+                      float(unit_u.pressure_pa), float(unit_y.rate_pa_s),
+                      float(unit_v.rate_pa_s), float(unit_u.rate_pa_s))
+            if len(self._sensor_update) >= 64:       # a few step sizes in a lockstep run
+                self._sensor_update.clear()
+            self._sensor_update[dt_s] = coeffs
+        a_yy, a_yv, b_y, a_vy, a_vv, b_v = coeffs
+        y, v = self._sensor_pa, self._sensor_rate_pa_s
+        self._sensor_pa = a_yy * y + a_yv * v + b_y * true_pressure_pa
+        self._sensor_rate_pa_s = a_vy * y + a_vv * v + b_v * true_pressure_pa
 
 
-@dataclass(frozen=True, slots=True)
-class MotorStateFields:
-    """The numeric fields of hybrid_msgs/MotorState (defaults of an idle motor)."""
-
-    chamber_pressure_pa: float = 0.0
-    chamber_temperature_k: float = 0.0
-    ambient_pressure_pa: float = 0.0
-    exit_pressure_pa: float = 0.0
-    exit_mach: float = 0.0
-    thrust_n: float = 0.0
-    thrust_coefficient: float = 0.0
-    total_impulse_ns: float = 0.0
-    oxidiser_mass_flow_kg_s: float = 0.0
-    fuel_mass_flow_kg_s: float = 0.0
-    nozzle_mass_flow_kg_s: float = 0.0
-    of_ratio: float = 0.0
-    regression_rate_m_s: float = 0.0
-    port_diameter_m: float = 0.0
-    grain_mass_kg: float = 0.0
-    propellant_mass_kg: float = 0.0
-    fuel_burned_kg: float = 0.0
-    oxidiser_burned_kg: float = 0.0
-    c_star_m_s: float = 0.0
-    gamma: float = 0.0
-    molar_mass_kg_mol: float = 0.0
+# hybrid_msgs/MotorState: every field in .msg order with the value of an idle motor (the
+# header is replaced in every message). Messages are copies, so they come out complete and
+# in the order hybrid_sitl.messages.canonical() gives.
+_IDLE_MOTOR_STATE: dict[str, Any] = {
+    "header": header(0), "ignited": False, "burning": False, "igniter_burning": False,
+    "burnt_through": False, "thrust_curve_mode": False,
+    "nozzle_regime": nozzle_model.REGIME_NO_FLOW, "chamber_pressure_pa": 0.0,
+    "chamber_temperature_k": 0.0, "ambient_pressure_pa": 0.0, "exit_pressure_pa": 0.0,
+    "exit_mach": 0.0, "thrust_n": 0.0, "thrust_coefficient": 0.0, "total_impulse_ns": 0.0,
+    "oxidiser_mass_flow_kg_s": 0.0, "fuel_mass_flow_kg_s": 0.0, "nozzle_mass_flow_kg_s": 0.0,
+    "of_ratio": 0.0, "regression_rate_m_s": 0.0, "port_diameter_m": 0.0, "grain_mass_kg": 0.0,
+    "propellant_mass_kg": 0.0, "fuel_burned_kg": 0.0, "oxidiser_burned_kg": 0.0,
+    "c_star_m_s": 0.0, "gamma": 0.0, "molar_mass_kg_mol": 0.0,
+}
+_CURVE_MOTOR_STATE: dict[str, Any] = {**_IDLE_MOTOR_STATE, "thrust_curve_mode": True}

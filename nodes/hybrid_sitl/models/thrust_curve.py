@@ -10,7 +10,8 @@ consumed in proportion to impulse delivered (the usual convention for RASP curve
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from bisect import bisect_right
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -22,12 +23,26 @@ __all__ = ["ThrustCurve", "load"]
 
 @dataclass(frozen=True, slots=True)
 class ThrustCurve:
-    """A thrust curve: times [s] from ignition, thrusts [N], propellant mass [kg]."""
+    """A thrust curve: times [s] from ignition, thrusts [N], propellant mass [kg].
+
+    The knots (with the implied zero-thrust point at t = 0), the slope of every segment and
+    the impulse delivered up to every knot are computed once at construction, so a query
+    costs one bisection: :meth:`thrust_at` is the same arithmetic as ``numpy.interp``
+    and :meth:`impulse_to` the same as ``numpy.trapezoid`` over the knots up to the query
+    time (bit for bit while that is fewer than 8 segments; numpy sums longer arrays
+    pairwise, which differs in the last digits).
+    """
 
     time_s: tuple[float, ...]
     thrust_n: tuple[float, ...]
     propellant_mass_kg: float
     name: str = ""
+    # Derived in __post_init__ (not parameters): knots, segment slopes [N/s], impulse
+    # [N s] from ignition to each knot.
+    _knot_time_s: tuple[float, ...] = field(init=False, repr=False, compare=False)
+    _knot_thrust_n: tuple[float, ...] = field(init=False, repr=False, compare=False)
+    _slope_n_s: tuple[float, ...] = field(init=False, repr=False, compare=False)
+    _knot_impulse_ns: tuple[float, ...] = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         require(len(self.time_s) >= 2, "time_s", self.time_s, "needs at least 2 points")
@@ -40,44 +55,61 @@ class ThrustCurve:
                 "must all be >= 0")
         require(self.propellant_mass_kg >= 0.0, "propellant_mass_kg", self.propellant_mass_kg,
                 "must be >= 0")
+        t = [float(x) for x in self.time_s]
+        f = [float(x) for x in self.thrust_n]
+        if t[0] > 0.0:
+            t, f = [0.0, *t], [0.0, *f]
+        # The expressions of numpy.interp and numpy.trapezoid, segment by segment.
+        slopes = [(f[k + 1] - f[k]) / (t[k + 1] - t[k]) for k in range(len(t) - 1)]
+        impulse = [0.0]
+        for k in range(len(t) - 1):
+            impulse.append(impulse[-1] + (t[k + 1] - t[k]) * (f[k + 1] + f[k]) / 2.0)
+        object.__setattr__(self, "_knot_time_s", tuple(t))
+        object.__setattr__(self, "_knot_thrust_n", tuple(f))
+        object.__setattr__(self, "_slope_n_s", tuple(slopes))
+        object.__setattr__(self, "_knot_impulse_ns", tuple(impulse))
 
     @property
     def burn_time_s(self) -> float:
         return float(self.time_s[-1])
 
-    def _knots(self) -> tuple[np.ndarray, np.ndarray]:
-        t = np.asarray(self.time_s, float)
-        f = np.asarray(self.thrust_n, float)
-        if t[0] > 0.0:
-            t, f = np.concatenate([[0.0], t]), np.concatenate([[0.0], f])
-        return t, f
+    def state_at(self, t_s: float) -> tuple[float, float, float]:
+        """(thrust [N], impulse delivered [N s], propellant left [kg]) at ``t_s`` after
+        ignition, with one bisection: :meth:`thrust_at`, :meth:`impulse_to` and
+        :meth:`propellant_left_kg` together."""
+        knots, thrusts = self._knot_time_s, self._knot_thrust_n
+        total = self._knot_impulse_ns[-1]
+        if t_s >= knots[-1]:
+            thrust = thrusts[-1] if t_s == knots[-1] else 0.0
+            impulse = total
+        else:
+            j = bisect_right(knots, t_s) - 1     # knot j <= t_s < knot j + 1 (knot 0 is t = 0)
+            if j < 0:
+                thrust = impulse = 0.0
+            else:
+                t_j, thrust_j = knots[j], thrusts[j]
+                # numpy.interp's expression, then the trapezoid of the segment's part
+                thrust = thrust_j if t_j == t_s else self._slope_n_s[j] * (t_s - t_j) + thrust_j
+                impulse = self._knot_impulse_ns[j] + (t_s - t_j) * (thrust + thrust_j) / 2.0
+        if total <= 0.0:
+            return thrust, impulse, self.propellant_mass_kg
+        return thrust, impulse, self.propellant_mass_kg * (1.0 - impulse / total)
 
     def thrust_at(self, t_s: float) -> float:
         """Thrust [N] at ``t_s`` after ignition (0 before and after the curve)."""
-        if t_s < 0.0 or t_s > self.time_s[-1]:
-            return 0.0
-        t, f = self._knots()
-        return float(np.interp(t_s, t, f))
+        return self.state_at(t_s)[0]
 
     def impulse_to(self, t_s: float) -> float:
         """Impulse [N s] delivered from ignition to ``t_s`` (exact for the linear curve)."""
-        t, f = self._knots()
-        tc = min(max(t_s, 0.0), float(t[-1]))
-        mask = t < tc
-        ts = np.concatenate([t[mask], [tc]])
-        fs = np.concatenate([f[mask], [np.interp(tc, t, f)]])
-        return float(np.trapezoid(fs, ts)) if len(ts) > 1 else 0.0
+        return self.state_at(t_s)[1]
 
     @property
     def total_impulse_ns(self) -> float:
-        return self.impulse_to(self.burn_time_s)
+        return self._knot_impulse_ns[-1]
 
     def propellant_left_kg(self, t_s: float) -> float:
         """Propellant mass [kg] left at ``t_s`` (consumed in proportion to impulse)."""
-        total = self.total_impulse_ns
-        if total <= 0.0:
-            return self.propellant_mass_kg
-        return self.propellant_mass_kg * (1.0 - self.impulse_to(t_s) / total)
+        return self.state_at(t_s)[2]
 
 
 def _pairs(lines: list[str], path: Path) -> tuple[list[float], list[float]]:

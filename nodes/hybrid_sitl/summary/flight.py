@@ -13,13 +13,14 @@ Keys:
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
 
 from hybrid_sitl.components.flight_phases import APOGEE, Phase
 from hybrid_sitl.engine.record import Record
+from hybrid_sitl.summary import float_column, messages, topic_records
 from hybrid_sitl.timebase import ns_to_s
 from hybrid_sitl.topics import FC_EVENTS, FC_STATE, ODOM
 
@@ -35,26 +36,32 @@ def _stamp_ns(record: Record) -> int:
 
 def true_altitude_m(records: Sequence[Record], times_s: Sequence[float]) -> list[float]:
     """True height above the pad at ``times_s`` from recorded /vehicle/odom (0 if none)."""
-    t_odom, z_odom = [], []
-    for r in records:
-        if r.topic == ODOM:
-            t_odom.append(ns_to_s(_stamp_ns(r)))
-            z_odom.append(float(r.msg["pose"]["pose"]["position"]["z"]))
-    if not t_odom:
+    if not len(times_s):
+        return []
+    odom = [r for r in records if r.topic == ODOM]
+    if not odom:
         return [0.0 for _ in times_s]
-    order = np.argsort(np.asarray(t_odom), kind="stable")
-    t_arr, z_arr = np.asarray(t_odom)[order], np.asarray(z_odom)[order]
+    t_odom = np.asarray(list(map(ns_to_s, map(_stamp_ns, odom))), np.float64)
+    z_odom = np.asarray(float_column(messages(odom), "pose", "pose", "position", "z"),
+                        np.float64)
+    order = np.argsort(t_odom, kind="stable")
+    t_arr, z_arr = t_odom[order], z_odom[order]
     return [float(v) for v in np.interp(np.asarray(times_s, dtype=float), t_arr, z_arr)]
 
 
-def summarize(records: Sequence[Record]) -> dict[str, Any]:
-    """The flight-computer figures of a run (see the module docstring)."""
-    fc_events = [r for r in records if r.topic == FC_EVENTS]
+def summarize(records: Sequence[Record],
+              by_topic: Mapping[str, Sequence[Record]] | None = None) -> dict[str, Any]:
+    """The flight-computer figures of a run (see the module docstring).
+
+    ``by_topic``: the records grouped by topic (``hybrid_sitl.summary.group_by_topic``),
+    when the caller has them.
+    """
+    fc_events = topic_records(records, by_topic, FC_EVENTS)
     times = [ns_to_s(_stamp_ns(r)) for r in fc_events]
-    alts = true_altitude_m(records, times)
+    alts = true_altitude_m(topic_records(records, by_topic, ODOM), times)
     events = [{"name": str(r.msg["name"]), "time_s": t, "altitude_m": z}
               for r, t, z in zip(fc_events, times, alts, strict=True)]
-    states = [r for r in records if r.topic == FC_STATE]
+    states = topic_records(records, by_topic, FC_STATE)
     last = states[-1].msg if states else None
     apogee = None
     if last is not None and any(e["name"] == APOGEE for e in events):

@@ -19,13 +19,14 @@ Definitions:
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
 
 from hybrid_sitl import topics
 from hybrid_sitl.engine.record import Record
+from hybrid_sitl.summary import float_column, messages, times_s, topic_records
 from hybrid_sitl.timebase import ns_to_s
 
 __all__ = ["summarize"]
@@ -33,19 +34,19 @@ __all__ = ["summarize"]
 BURN_THRESHOLD = 0.05
 
 
-def _series(records: Sequence[Record], topic: str, key: str) -> tuple[np.ndarray, np.ndarray]:
-    rows = [(ns_to_s(r.t_ns), float(r.msg[key])) for r in records
-            if r.topic == topic and key in r.msg]
+def _series(records: Sequence[Record], key: str) -> tuple[np.ndarray, np.ndarray]:
+    """Times [s] and values of ``key`` of the records (of one topic) whose message has it."""
+    rows = [r for r in records if key in r.msg]
     if not rows:
         return np.zeros(0), np.zeros(0)
-    arr = np.asarray(rows, float)
-    return arr[:, 0], arr[:, 1]
+    return (np.asarray(times_s(rows), np.float64),
+            np.asarray(float_column(messages(rows), key), np.float64))
 
 
-def _depletion_time(records: Sequence[Record]) -> float:
+def _depletion_time(feed: Sequence[Record]) -> float:
     start: Any = None
-    for r in records:
-        if r.topic != topics.FEED_STATE or "phase" not in r.msg:
+    for r in feed:
+        if "phase" not in r.msg:
             continue
         if start is None:
             if float(r.msg.get("oxidiser_mass_flow_kg_s", 0.0)) > 0.0:
@@ -56,10 +57,17 @@ def _depletion_time(records: Sequence[Record]) -> float:
     return math.nan
 
 
-def summarize(records: Sequence[Record]) -> dict[str, float]:
-    """The propulsion figures of a run (see the module docstring for the definitions)."""
-    t, thrust = _series(records, topics.MOTOR_STATE, "thrust_n")
-    _, pc = _series(records, topics.MOTOR_STATE, "chamber_pressure_pa")
+def summarize(records: Sequence[Record],
+              by_topic: Mapping[str, Sequence[Record]] | None = None) -> dict[str, float]:
+    """The propulsion figures of a run (see the module docstring for the definitions).
+
+    ``by_topic``: the records grouped by topic (``hybrid_sitl.summary.group_by_topic``),
+    when the caller has them.
+    """
+    motor = topic_records(records, by_topic, topics.MOTOR_STATE)
+    feed = topic_records(records, by_topic, topics.FEED_STATE)
+    t, thrust = _series(motor, "thrust_n")
+    _, pc = _series(motor, "chamber_pressure_pa")
     out: dict[str, float] = {"peak_thrust_n": 0.0, "peak_thrust_time_s": math.nan,
                              "peak_chamber_pressure_pa": float(pc.max()) if len(pc) else 0.0,
                              "total_impulse_ns": 0.0, "burn_time_s": 0.0}
@@ -72,15 +80,13 @@ def summarize(records: Sequence[Record]) -> dict[str, float]:
         if peak > 0.0:
             above = np.nonzero(thrust > BURN_THRESHOLD * peak)[0]
             out["burn_time_s"] = float(t[above[-1]] - t[above[0]])
-    feed = [r for r in records if r.topic == topics.FEED_STATE]
     if feed and "n2o_expelled_kg" in feed[-1].msg:
         out["oxidiser_expelled_kg"] = float(feed[-1].msg["n2o_expelled_kg"])
     else:
-        tf, flow = _series(records, topics.FEED_STATE, "oxidiser_mass_flow_kg_s")
+        tf, flow = _series(feed, "oxidiser_mass_flow_kg_s")
         # Step-average flows: flow[k] is the mean over (t[k-1], t[k]].
         out["oxidiser_expelled_kg"] = float(np.sum(flow[1:] * np.diff(tf))) if len(tf) > 1 \
             else 0.0
-    out["liquid_depletion_time_s"] = _depletion_time(records)
-    last = [r for r in records if r.topic == topics.MOTOR_STATE]
-    out["fuel_burned_kg"] = float(last[-1].msg.get("fuel_burned_kg", 0.0)) if last else 0.0
+    out["liquid_depletion_time_s"] = _depletion_time(feed)
+    out["fuel_burned_kg"] = float(motor[-1].msg.get("fuel_burned_kg", 0.0)) if motor else 0.0
     return out

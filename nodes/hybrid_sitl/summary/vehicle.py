@@ -26,12 +26,14 @@ Figures that a run did not reach are None.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Iterable, Mapping, Sequence
+from itertools import repeat
+from operator import add
 from typing import Any
 
 from hybrid_sitl import topics
 from hybrid_sitl.engine.record import Record
-from hybrid_sitl.timebase import ns_to_s
+from hybrid_sitl.summary import column, float_column, messages, times_s, topic_records
 
 __all__ = ["REQUIRES", "parse_detail", "summarize"]
 
@@ -79,19 +81,28 @@ def _lagrange(ts: tuple[float, float, float], ys: tuple[float, float, float], t:
             + y2 * (t - t0) * (t - t1) / ((t2 - t0) * (t2 - t1)))
 
 
+def _norms(x: Iterable[float], y: Iterable[float], z: Iterable[float]) -> list[float]:
+    """``math.sqrt(x ** 2 + y ** 2 + z ** 2)`` element by element."""
+    return list(map(math.sqrt, map(add, map(add, map(pow, x, repeat(2)),
+                                           map(pow, y, repeat(2))), map(pow, z, repeat(2)))))
+
+
 def _finite(x: float | None) -> float | None:
     return None if x is None or not math.isfinite(x) else float(x)
 
 
-def summarize(records: Sequence[Record]) -> dict[str, Any]:
-    """The vehicle figures of a run (module docstring for the definitions)."""
-    env = [r for r in records if r.topic == topics.ENVIRONMENT]
-    odom = [r for r in records if r.topic == topics.ODOM]
+def summarize(records: Sequence[Record],
+              by_topic: Mapping[str, Sequence[Record]] | None = None) -> dict[str, Any]:
+    """The vehicle figures of a run (module docstring for the definitions).
+
+    ``by_topic``: the records grouped by topic (``hybrid_sitl.summary.group_by_topic``),
+    when the caller has them.
+    """
+    env = topic_records(records, by_topic, topics.ENVIRONMENT)
+    odom = topic_records(records, by_topic, topics.ODOM)
     events: dict[str, dict[str, float]] = {}
     deployments = []
-    for r in records:
-        if r.topic != topics.SIM_EVENTS:
-            continue
+    for r in topic_records(records, by_topic, topics.SIM_EVENTS):
         kv = parse_detail(r.msg.get("detail", ""))
         name = r.msg.get("name", "")
         events.setdefault(name, kv)
@@ -101,8 +112,9 @@ def summarize(records: Sequence[Record]) -> dict[str, Any]:
     out: dict[str, Any] = {"parachute_deployments": deployments}
     if not env:
         return out
-    ts = [ns_to_s(r.t_ns) for r in env]
-    alt = [float(r.msg["altitude_agl_m"]) for r in env]
+    msgs = messages(env)
+    ts = times_s(env)
+    alt = float_column(msgs, "altitude_agl_m")
     first = env[0].msg
     out["launch_altitude_m"] = float(first["altitude_asl_m"]) - float(first["altitude_agl_m"])
 
@@ -119,7 +131,7 @@ def summarize(records: Sequence[Record]) -> dict[str, Any]:
 
     t_apogee = out["apogee_time_s"]
     n_asc = sum(1 for t in ts if t <= t_apogee) if t_apogee is not None else len(ts)
-    q = [float(r.msg["dynamic_pressure_pa"]) for r in env]
+    q = float_column(msgs, "dynamic_pressure_pa")
     i = max(range(max(n_asc, 1)), key=q.__getitem__)
     t_q, q_max, around = _parabola_peak(ts, q, i)
     out["max_q_pa"] = q_max
@@ -127,13 +139,14 @@ def summarize(records: Sequence[Record]) -> dict[str, Any]:
     out["max_q_altitude_m"] = (_lagrange(around, tuple(alt[i - 1:i + 2]), t_q)
                                if around is not None else alt[i])
 
-    speeds = [math.sqrt(sum(r.msg["twist"]["twist"]["linear"][a] ** 2 for a in "xyz"))
-              for r in odom]
+    velocity = column(messages(odom), "twist", "twist", "linear")
+    speeds = _norms(column(velocity, "x"), column(velocity, "y"), column(velocity, "z"))
     out["max_speed_m_s"] = max(speeds) if speeds else None
-    out["max_mach"] = max(float(r.msg["mach"]) for r in env)
-    out["max_acceleration_m_s2"] = max(math.sqrt(
-        float(r.msg["acceleration_east_m_s2"]) ** 2 + float(r.msg["acceleration_north_m_s2"])
-        ** 2 + float(r.msg["acceleration_up_m_s2"]) ** 2) for r in env)
+    out["max_mach"] = max(float_column(msgs, "mach"))
+    out["max_acceleration_m_s2"] = max(_norms(
+        float_column(msgs, "acceleration_east_m_s2"),
+        float_column(msgs, "acceleration_north_m_s2"),
+        float_column(msgs, "acceleration_up_m_s2")))
 
     rail_exit = events.get("RAIL_EXIT", {})
     out["rail_exit_speed_m_s"] = rail_exit.get("speed_m_s")
@@ -143,9 +156,9 @@ def summarize(records: Sequence[Record]) -> dict[str, Any]:
     out["burnout_speed_m_s"] = burnout.get("speed_m_s")
 
     t_exit = rail_exit.get("t_s", math.inf)
-    margins = [float(r.msg["static_margin_cal"]) for r, t in zip(env, ts, strict=True)
-               if t_exit <= t <= (t_apogee if t_apogee is not None else math.inf)
-               and math.isfinite(float(r.msg["static_margin_cal"]))]
+    t_end = t_apogee if t_apogee is not None else math.inf
+    ascent = [m for m, t in zip(msgs, ts, strict=True) if t_exit <= t <= t_end]
+    margins = [sm for sm in float_column(ascent, "static_margin_cal") if math.isfinite(sm)]
     out["min_static_margin_cal"] = min(margins) if margins else None
 
     touchdown = events.get("TOUCHDOWN", {})

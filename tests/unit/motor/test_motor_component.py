@@ -228,3 +228,98 @@ def test_stiff_chamber_is_stable_with_fixed_large_substeps(n2o_table):
     pa = [s["chamber_pressure_pa"] for s in a]
     assert all(math.isfinite(p) and 0 < p < 100e5 for p in pa)
     assert a[-1]["chamber_pressure_pa"] == pytest.approx(b[-1]["chamber_pressure_pa"], rel=1e-3)
+
+
+# --- published messages are canonical (Motor.canonical_outputs) ------------------------------
+_TYPES = {topics.MOTOR_STATE: "hybrid_msgs/msg/MotorState",
+          topics.THRUSTER_STATE: "hybrid_msgs/msg/ThrusterState",
+          topics.CHAMBER_PRESSURE: "sensor_msgs/msg/FluidPressure"}
+
+
+def _identical(a, b) -> bool:
+    """Equal values of identical types, dict keys in the same order, at every level."""
+    if type(a) is not type(b):
+        return False
+    if isinstance(a, dict):
+        return list(a) == list(b) and all(_identical(a[k], b[k]) for k in a)
+    if isinstance(a, list):
+        return len(a) == len(b) and all(_identical(x, y) for x, y in zip(a, b, strict=True))
+    return a == b or (a != a and b != b)                 # NaN equals NaN here
+
+
+def _drive(motor, steps: int, flow) -> list[dict]:
+    """Step a motor with igniter, oxidiser, falling ambient (and thruster commands when it
+    has 2 thrusters); return every step's outputs."""
+    outputs, inputs = [], {}
+    for k in range(steps):
+        outputs.append(motor.step(k * 5_000_000, inputs))
+        inputs = {topics.FEED_STATE: [{"oxidiser_mass_flow_kg_s": flow(k * 0.005)}],
+                  topics.ENVIRONMENT: [{"ambient_pressure_pa": 101325.0 - 20.0 * k}]}
+        if k == 2:
+            inputs[topics.IGNITER_CMD] = [{"fire": True}]
+        if k in (5, 60) and motor.params.acs.count == 2:
+            inputs[topics.THRUSTER_CMD] = [{"on": [k == 5, False]}]
+    return outputs
+
+
+def _assert_canonical(outputs: list[dict]) -> None:
+    from hybrid_sitl.messages import canonical
+    assert Motor.canonical_outputs
+    for out in outputs:
+        for topic, msgs in out.items():
+            for msg in msgs:
+                assert _identical(msg, canonical(_TYPES[topic], msg)), (topic, msg)
+
+
+def test_messages_are_canonical_in_chamber_mode(n2o_table):
+    m = _motor(n2o_table, acs={"count": 2},
+               chamber_pressure_sensor={"noise_std_pa": 50.0, "bias_pa": 3.0})
+    outputs = _drive(m, 400, lambda t: 1.6 if t < 1.5 else 0.0)
+    assert any(out[topics.MOTOR_STATE][0]["burning"] for out in outputs)
+    _assert_canonical(outputs)
+
+
+def test_messages_are_canonical_in_thrust_curve_mode(tmp_path):
+    eng = tmp_path / "m.eng"
+    eng.write_text("T 75 500 0 1.5 3.0 X\n0.1 800.0\n0.5 1000.0\n1.0 0.0\n")
+    m = Motor(build(MotorParams, {"mode": "thrust_curve", "thrust_curve": {"file": str(eng)},
+                                  "acs": {"count": 2},
+                                  "chamber_pressure_sensor": {"noise_std_pa": 50.0}}))
+    outputs = _drive(m, 300, lambda t: 0.0)
+    assert max(out[topics.MOTOR_STATE][0]["thrust_n"] for out in outputs) > 900.0
+    _assert_canonical(outputs)
+
+
+@pytest.mark.parametrize("mode", ["chamber", "thrust_curve"])
+def test_chamber_pressure_sensor_is_the_transducer_model(mode, n2o_table, tmp_path):
+    """The motor's lean sensor update gives exactly models/pressure_transducer.py's
+    advance + reading on the published chamber pressure."""
+    from hybrid_sitl.components.base import component_rng
+    from hybrid_sitl.models import pressure_transducer as pt
+    from hybrid_sitl.timebase import ns_to_s
+    sensor = {"noise_std_pa": 40.0, "bias_pa": 7.0, "rate_hz": 150.0}
+    if mode == "chamber":
+        m = _motor(n2o_table, chamber_pressure_sensor=sensor)
+    else:
+        eng = tmp_path / "m.eng"
+        eng.write_text("T 75 500 0 1.5 3.0 X\n0.5 1000.0\n1.0 0.0\n")
+        m = Motor(build(MotorParams, {"mode": "thrust_curve", "seed": 0,
+                                      "thrust_curve": {"file": str(eng)},
+                                      "chamber_pressure_sensor": sensor}))
+    outputs = _drive(m, 300, lambda t: 1.6)
+    sp = m.params.chamber_pressure_sensor
+    rng = component_rng(m.seed, "motor.chamber_pressure")
+    state = pt.initial_state(m.params.default_ambient_pressure_pa)
+    next_s, expected, got = 0.0, [], []
+    for k, out in enumerate(outputs):
+        t_s = ns_to_s(k * 5_000_000)
+        if k:
+            dt = t_s - ns_to_s((k - 1) * 5_000_000)
+            state = pt.advance(state, out[topics.MOTOR_STATE][0]["chamber_pressure_pa"], dt, sp)
+        if t_s + 1e-12 >= next_s:
+            expected.append(float(pt.reading(state, sp, rng)))
+            while next_s <= t_s + 1e-12:
+                next_s += 1.0 / sp.rate_hz
+        got += [s["fluid_pressure"] for s in out.get(topics.CHAMBER_PRESSURE, [])]
+    assert len(got) == len(expected) > 200
+    assert got == expected
