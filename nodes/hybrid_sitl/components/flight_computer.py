@@ -45,17 +45,23 @@ Design notes:
   > 0, otherwise when the chamber pressure falls below ``mission.burnout_pressure_fraction``
   of its peak (liquid depletion); then ``BURNOUT``, ``VALVE_CLOSED``,
   ``STATIC_FIRE_COMPLETE`` and the phase returns to PAD, disarmed.
+- Cost: ``step`` runs at the bus rate in every batch run, so the estimator state is updated
+  in place (``models.attitude_estimator.Attitude``, ``models.estimator.VerticalFilter``,
+  ``Q`` memoised per IMU interval) and the messages are built canonical
+  (``canonical_outputs``: the batch engine passes them on without a copy). ``q`` and
+  ``kf`` give the estimate as the immutable values.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any, Literal
+from typing import Any, ClassVar, Literal
 
 from hybrid_sitl.components import flight_phases as fp
-from hybrid_sitl.components.base import Component, Inputs, Outputs, header
+from hybrid_sitl.components.base import Component, Inputs, Msg, Outputs, header
 from hybrid_sitl.components.flight_phases import Debounce, Phase, WindowSlope
 from hybrid_sitl.models import attitude_estimator as att
 from hybrid_sitl.models import estimator as est
@@ -76,6 +82,10 @@ from hybrid_sitl.topics import (
 
 DROGUE_STAGE = 1
 MAIN_STAGE = 2
+# The phases the step compares with, bound once: looking a member up on an Enum class costs
+# ~0.1 us (its metaclass), several times a step otherwise.
+_IGNITION, _POWERED, _COAST = Phase.IGNITION, Phase.POWERED, Phase.COAST
+_APOGEE, _DROGUE = Phase.APOGEE, Phase.DROGUE
 
 
 @dataclass(frozen=True, slots=True)
@@ -239,8 +249,57 @@ class Params:
                 f"({self.ignition.chamber_pressure_threshold_pa:g} Pa)")
 
 
-def _vec(d: dict[str, Any]) -> tuple[float, float, float]:
-    return float(d["x"]), float(d["y"]), float(d["z"])
+def _stamp(msg: Msg) -> int:
+    """The header stamp of a message [ns]."""
+    return int(msg["header"]["stamp"])
+
+
+def _stamps_ordered(msgs: Sequence[Msg]) -> bool:
+    """True if the stamps never decrease (so a stable sort by stamp would keep the order)."""
+    for k in range(1, len(msgs)):
+        if _stamp(msgs[k]) < _stamp(msgs[k - 1]):
+            return False
+    return True
+
+
+@dataclass(slots=True)
+class _PadSums:
+    """Running sums of the pad calibration samples (mutable; reset with the component).
+
+    IMU: sample count, specific force and body rate (FLU) sums; baro: sample count and
+    pressure-altitude sum [m].
+    """
+
+    n_imu: int = 0
+    fx: float = 0.0
+    fy: float = 0.0
+    fz: float = 0.0
+    wx: float = 0.0
+    wy: float = 0.0
+    wz: float = 0.0
+    n_baro: int = 0
+    alt_m: float = 0.0
+
+    def add_imu(self, fx: float, fy: float, fz: float, wx: float, wy: float,
+                wz: float) -> None:
+        """Add one IMU sample."""
+        self.n_imu += 1
+        self.fx += fx
+        self.fy += fy
+        self.fz += fz
+        self.wx += wx
+        self.wy += wy
+        self.wz += wz
+
+    def mean_f(self) -> tuple[float, float, float]:
+        """Mean specific force (FLU) [m/s^2]; needs one IMU sample."""
+        n = self.n_imu
+        return self.fx / n, self.fy / n, self.fz / n
+
+    def mean_w(self) -> tuple[float, float, float]:
+        """Mean body rate (FLU) [rad/s]: the gyro bias; needs one IMU sample."""
+        n = self.n_imu
+        return self.wx / n, self.wy / n, self.wz / n
 
 
 class FlightComputer(Component):
@@ -250,11 +309,17 @@ class FlightComputer(Component):
     subscribes = (IMU, BARO, GPS, TANK_PRESSURE, CHAMBER_PRESSURE)
     publishes = (VALVE_CMD, IGNITER_CMD, RECOVERY_CMD, FC_EVENTS, FC_STATE)
     Params = Params
+    canonical_outputs: ClassVar[bool] = True
 
     # ---------------------------------------------------------------- lifecycle
     def reset(self) -> None:
         """Back to the pad, disarmed, valve closed, calibration restarted."""
         p = self.params
+        # parameter groups the step reads, bound once
+        self._ig, self._ab, self._rc, self._mi = p.ignition, p.aborts, p.recovery, p.mission
+        self._manual = p.countdown.manual
+        self._static_fire = p.mission.kind == "static_fire"
+        self._g = p.estimator.gravity_m_s2
         self.track = Phase.PAD
         self.aborted = False
         self.abort_reason = ""
@@ -282,20 +347,20 @@ class FlightComputer(Component):
         self.t_drogue_s: float | None = None
         # pad calibration
         self._calibrating = True
-        self._n_imu = 0
-        self._sum_f = [0.0, 0.0, 0.0]
-        self._sum_w = [0.0, 0.0, 0.0]
-        self._n_baro = 0
-        self._sum_alt = 0.0
+        self._pad = _PadSums()
         self._pad_alt_m: float | None = None
         self._gyro_bias = (0.0, 0.0, 0.0)
-        # estimator state
-        self.q = att.IDENTITY
-        self.kf = est.initial_state(p.estimator.kalman)
+        # estimator state, updated in place; Q looked up per interval (ascent and descent
+        # noise models)
+        self._att = att.Attitude()
+        self._filter = est.VerticalFilter.from_state(est.initial_state(p.estimator.kalman))
         self._kalman = p.estimator.kalman
+        self._baro_var_m2 = p.estimator.kalman.baro_noise_m ** 2
         self._kalman_descent = dataclasses.replace(
             p.estimator.kalman,
             accel_noise_density_m_s2_rthz=p.estimator.descent_accel_noise_density_m_s2_rthz)
+        self._noise = est.ProcessNoiseTable(self._kalman)
+        self._noise_descent = est.ProcessNoiseTable(self._kalman_descent)
         self._t_filter_s: float | None = None
         self._t_imu_s: float | None = None
         self._omega_prev = (0.0, 0.0, 0.0)
@@ -318,6 +383,16 @@ class FlightComputer(Component):
         self._apogee_db = Debounce(r.apogee_hold_s)
         self._landed_db = Debounce(r.landed_hold_s)
         self._baro_slope = WindowSlope(r.landed_hold_s)
+
+    @property
+    def q(self) -> att.Quaternion:
+        """The attitude estimate, body FLU -> world ENU."""
+        return self._att.quaternion()
+
+    @property
+    def kf(self) -> est.KalmanState:
+        """The vertical-channel estimate and its covariance."""
+        return self._filter.state()
 
     @property
     def phase(self) -> Phase:
@@ -379,11 +454,18 @@ class FlightComputer(Component):
         """Process last step's sensor messages, run the phase logic, publish."""
         t = ns_to_s(t_ns)
         self._t_now_s = t
-        self._process_motion(inputs)
-        self._process_pressures(inputs)
-        if not self.params.countdown.manual:
+        imu, baro = inputs.get(IMU), inputs.get(BARO)
+        if baro or (imu and len(imu) > 1):
+            self._process_motion(imu or (), baro or ())
+        elif imu:  # the usual step: one IMU sample
+            self._on_imu(imu[0])
+        tank, chamber = inputs.get(TANK_PRESSURE), inputs.get(CHAMBER_PRESSURE)
+        if tank or chamber:
+            self._process_pressures(tank or (), chamber or ())
+        if not self._manual and not (self._auto_arm_done and self._auto_launch_done):
             self._countdown(t_ns, t)
-        self._sequence(t)
+        if self.igniter_fire or self.track == _IGNITION:  # nothing to sequence otherwise
+            self._sequence(t)
         self._flight_logic(t)
         return self._outputs(t_ns, t)
 
@@ -425,66 +507,93 @@ class FlightComputer(Component):
                     self._emit(fp.COUNTDOWN_HOLD, f"countdown launch {msg}")
 
     # ---- sensors
-    def _process_motion(self, inputs: Inputs) -> None:
-        samples: list[tuple[int, int, dict[str, Any]]] = []
-        for msg in inputs.get(IMU, ()):
-            samples.append((int(msg["header"]["stamp"]), 0, msg))
-        for msg in inputs.get(BARO, ()):
-            samples.append((int(msg["header"]["stamp"]), 1, msg))
-        samples.sort(key=lambda s: (s[0], s[1]))
-        for stamp_ns, kind, msg in samples:
-            ts = ns_to_s(stamp_ns)
-            if kind == 0:
-                self._on_imu(ts, _vec(msg["linear_acceleration"]), _vec(msg["angular_velocity"]))
+    def _process_motion(self, imu: Sequence[Msg], baro: Sequence[Msg]) -> None:
+        """The IMU and baro samples in stamp order, IMU first on equal stamps.
+
+        That is a stable sort of both lists by (stamp, IMU before baro); each list normally
+        arrives in stamp order already, so it is a merge (usually of one or two samples).
+        """
+        if len(imu) > 1 and not _stamps_ordered(imu):
+            imu = sorted(imu, key=_stamp)
+        if len(baro) > 1 and not _stamps_ordered(baro):
+            baro = sorted(baro, key=_stamp)
+        if not baro:
+            for msg in imu:
+                self._on_imu(msg)
+            return
+        i = j = 0
+        n_imu, n_baro = len(imu), len(baro)
+        while i < n_imu and j < n_baro:
+            if _stamp(imu[i]) <= _stamp(baro[j]):
+                self._on_imu(imu[i])
+                i += 1
             else:
-                self._on_baro(ts, float(msg["fluid_pressure"]))
+                self._on_baro(baro[j])
+                j += 1
+        for k in range(i, n_imu):
+            self._on_imu(imu[k])
+        for k in range(j, n_baro):
+            self._on_baro(baro[k])
 
     def _predict_to(self, ts: float) -> None:
-        if self._t_filter_s is not None and ts > self._t_filter_s:
-            kp = self._kalman if self.t_apogee_s is None else self._kalman_descent
-            self.kf = est.predict(self.kf, self._accel_up, ts - self._t_filter_s, kp)
-        if self._t_filter_s is None or ts > self._t_filter_s:
+        """Propagate the filter to ``ts`` with the last input (only forward in time)."""
+        t_filter = self._t_filter_s
+        if t_filter is None:
+            self._t_filter_s = ts
+        elif ts > t_filter:
+            dt = ts - t_filter
+            noise = self._noise[dt] if self.t_apogee_s is None else self._noise_descent[dt]
+            self._filter.predict(self._accel_up, dt, noise)
             self._t_filter_s = ts
 
-    def _on_imu(self, ts: float, f: tuple[float, float, float],
-                w: tuple[float, float, float]) -> None:
+    def _on_imu(self, msg: Msg) -> None:
+        """One sensor_msgs/Imu sample: pad levelling (calibration) or gyro integration,
+        the filter prediction to its stamp, then the next filter input (see EstimatorParams).
+        """
+        ts = ns_to_s(int(msg["header"]["stamp"]))
+        f, w = msg["linear_acceleration"], msg["angular_velocity"]
+        fx, fy, fz = float(f["x"]), float(f["y"]), float(f["z"])
+        wx, wy, wz = float(w["x"]), float(w["y"]), float(w["z"])
         if self._calibrating:
-            self._n_imu += 1
-            for i in range(3):
-                self._sum_f[i] += f[i]
-                self._sum_w[i] += w[i]
-            self.q = att.level_quaternion([s / self._n_imu for s in self._sum_f])
+            pad = self._pad
+            pad.add_imu(fx, fy, fz, wx, wy, wz)
+            mx, my, mz = pad.mean_f()
+            self._att.level(mx, my, mz)
         elif self._t_imu_s is not None and ts > self._t_imu_s:
-            b = self._gyro_bias
-            omega = tuple(0.5 * (self._omega_prev[i] + w[i]) - b[i] for i in range(3))
-            self.q = att.integrate_gyro(self.q, omega, ts - self._t_imu_s)
+            # the rate held over the interval: mean of its end samples, minus the bias
+            px, py, pz = self._omega_prev
+            bx, by, bz = self._gyro_bias
+            self._att.integrate(0.5 * (px + wx) - bx, 0.5 * (py + wy) - by,
+                                0.5 * (pz + wz) - bz, ts - self._t_imu_s)
         self._t_imu_s = ts
-        self._omega_prev = w
+        self._omega_prev = (wx, wy, wz)
         self._predict_to(ts)
-        g = self.params.estimator.gravity_m_s2
-        self._axial_m_s2 = f[0]
-        self._f_norm_m_s2 = math.sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2])
+        self._axial_m_s2 = fx
+        self._f_norm_m_s2 = math.sqrt(fx * fx + fy * fy + fz * fz)
         if self.t_apogee_s is None:
-            self._accel_up = att.rotate_to_world(self.q, f)[2] - g
+            self._accel_up = att.up_component(self._att, fx, fy, fz) - self._g
         else:
-            self._accel_up = self._f_norm_m_s2 - g
+            self._accel_up = self._f_norm_m_s2 - self._g
 
-    def _on_baro(self, ts: float, pressure_pa: float) -> None:
+    def _on_baro(self, msg: Msg) -> None:
+        """One sensor_msgs/FluidPressure sample: pad zero (calibration), filter update."""
+        pressure_pa = float(msg["fluid_pressure"])
         if pressure_pa <= 0.0 or not math.isfinite(pressure_pa):
             return
+        ts = ns_to_s(int(msg["header"]["stamp"]))
         alt = est.pressure_altitude_m(pressure_pa)
         if self._calibrating:
-            self._n_baro += 1
-            self._sum_alt += alt
-            self._pad_alt_m = self._sum_alt / self._n_baro
+            pad = self._pad
+            pad.n_baro += 1
+            pad.alt_m += alt
+            self._pad_alt_m = pad.alt_m / pad.n_baro
         if self._pad_alt_m is None:
             return
         self._predict_to(ts)
-        self.kf = est.update_altitude(self.kf, alt - self._pad_alt_m,
-                                      self.params.estimator.kalman)
+        self._filter.update_altitude(alt - self._pad_alt_m, self._baro_var_m2)
         if self.t_liftoff_s is not None:
-            self.apogee_estimate_m = max(self.apogee_estimate_m, self.kf.altitude_m)
-        if self.track in (Phase.DROGUE, Phase.MAIN):
+            self.apogee_estimate_m = max(self.apogee_estimate_m, self._filter.altitude_m)
+        if self.track in fp.UNDER_CANOPY:
             self._baro_slope.add(ts, alt - self._pad_alt_m)
 
     def _finish_calibration(self) -> None:
@@ -492,27 +601,30 @@ class FlightComputer(Component):
         if not self._calibrating:
             return
         self._calibrating = False
-        kp = self.params.estimator.kalman
+        kp = self._kalman
+        pad = self._pad
         bias = 0.0
-        if self._n_imu:
-            mean_f = [s / self._n_imu for s in self._sum_f]
-            self._gyro_bias = tuple(s / self._n_imu for s in self._sum_w)
-            self.q = att.level_quaternion(mean_f)
-            bias = math.sqrt(sum(c * c for c in mean_f)) - self.params.estimator.gravity_m_s2
-        alt_sigma = kp.baro_noise_m / math.sqrt(max(self._n_baro, 1))
-        self.kf = est.initial_state(kp, 0.0, 0.0, bias, altitude_sigma_m=alt_sigma)
+        if pad.n_imu:
+            fx, fy, fz = pad.mean_f()
+            self._gyro_bias = pad.mean_w()
+            self._att.level(fx, fy, fz)
+            bias = math.sqrt(fx * fx + fy * fy + fz * fz) - self._g
+        alt_sigma = kp.baro_noise_m / math.sqrt(max(pad.n_baro, 1))
+        self._filter = est.VerticalFilter.from_state(
+            est.initial_state(kp, 0.0, 0.0, bias, altitude_sigma_m=alt_sigma))
 
-    def _process_pressures(self, inputs: Inputs) -> None:
-        ab = self.params.aborts
+    def _process_pressures(self, tank: Sequence[Msg], chamber: Sequence[Msg]) -> None:
+        """Tank and chamber pressure samples: over-pressure aborts, ignition detection."""
+        ab = self._ab
         checking = (not self.aborted and self.track in fp.ABORTABLE)
-        for msg in inputs.get(TANK_PRESSURE, ()):
+        for msg in tank:
             self.tank_pa = float(msg["fluid_pressure"])
             ts = ns_to_s(int(msg["header"]["stamp"]))
             if checking and self._pt_over_db.update(self.tank_pa > ab.tank_pressure_limit_pa, ts):
                 self._abort(f"tank over-pressure: {self.tank_pa:.0f} Pa > "
                             f"{ab.tank_pressure_limit_pa:.0f} Pa")
                 checking = False
-        for msg in inputs.get(CHAMBER_PRESSURE, ()):
+        for msg in chamber:
             self.chamber_pa = float(msg["fluid_pressure"])
             ts = ns_to_s(int(msg["header"]["stamp"]))
             if self.t_ignition_s is not None:
@@ -522,7 +634,7 @@ class FlightComputer(Component):
                 self._abort(f"chamber over-pressure: {self.chamber_pa:.0f} Pa > "
                             f"{ab.chamber_pressure_limit_pa:.0f} Pa")
                 checking = False
-            ig = self.params.ignition
+            ig = self._ig
             lit = self.chamber_pa > ig.chamber_pressure_threshold_pa
             if (self.t_valve_open_s is not None and self.t_ignition_s is None
                     and not self.aborted and self._ign_db.update(lit, ts)):
@@ -532,11 +644,11 @@ class FlightComputer(Component):
 
     # ---- ignition sequence and static fire
     def _sequence(self, t: float) -> None:
-        ig, mi = self.params.ignition, self.params.mission
+        ig, mi = self._ig, self._mi
         if (self.igniter_fire and self.t_sequence_s is not None
                 and t >= self.t_sequence_s + ig.igniter_on_s - 1e-12):
             self.igniter_fire = False
-        if self.track != Phase.IGNITION or self.aborted or self.t_sequence_s is None:
+        if self.track != _IGNITION or self.aborted or self.t_sequence_s is None:
             return
         if self.t_valve_open_s is None:
             if t >= self.t_sequence_s + ig.valve_delay_s - 1e-12:
@@ -550,7 +662,7 @@ class FlightComputer(Component):
                         f"{ig.chamber_pressure_threshold_pa:.0f} Pa within {ig.timeout_s:g} s "
                         "of valve opening")
             return
-        if not self.static_fire:
+        if not self._static_fire:
             return
         burn_end = (mi.static_fire_burn_s > 0.0
                     and t >= self.t_valve_open_s + mi.static_fire_burn_s - 1e-12)
@@ -565,7 +677,7 @@ class FlightComputer(Component):
             self._emit(fp.STATIC_FIRE_COMPLETE, f"valve closed ({why}); disarmed")
 
     def _burnout(self, t: float, use_accel: bool) -> bool:
-        mi = self.params.mission
+        mi = self._mi
         if self.t_ignition_s is None and self.t_liftoff_s is None:
             return False
         t0 = self.t_ignition_s if self.t_ignition_s is not None else self.t_liftoff_s
@@ -580,11 +692,14 @@ class FlightComputer(Component):
 
     # ---- flight
     def _flight_logic(self, t: float) -> None:
-        if self.static_fire:
+        """The detectors of the current track phase (a flight; nothing on a test stand)."""
+        if self._static_fire:
             return
-        kf, r = self.kf, self.params.recovery
-        if self.track == Phase.IGNITION and self.t_valve_open_s is not None:
-            ig = self.params.ignition
+        track, kf, r = self.track, self._filter, self._rc
+        if track == _IGNITION:
+            if self.t_valve_open_s is None:
+                return
+            ig = self._ig
             accel = self._launch_db.update(self._axial_m_s2 > ig.launch_accel_m_s2, t)
             if accel or kf.altitude_m > ig.launch_altitude_m:
                 self.t_liftoff_s = t
@@ -593,9 +708,9 @@ class FlightComputer(Component):
                 why = "axial acceleration" if accel else "altitude"
                 self._emit(fp.LAUNCH_DETECTED, f"by {why}")
             return
-        if self.track == Phase.POWERED:
-            ab = self.params.aborts
-            tilt = att.tilt_rad(self.q)
+        if track == _POWERED:
+            ab = self._ab
+            tilt = att.tilt_rad(self._att)
             if not self.aborted and self._tilt_db.update(tilt > ab.tilt_limit_rad, t):
                 self._abort(f"tilt {math.degrees(tilt):.1f} deg > "
                             f"{math.degrees(ab.tilt_limit_rad):.1f} deg in powered flight")
@@ -603,28 +718,27 @@ class FlightComputer(Component):
             if self._burnout(t, use_accel=True):
                 self.track = Phase.COAST
                 self._emit(fp.BURNOUT, f"at estimated altitude {kf.altitude_m:.1f} m")
-            elif self._apogee(t):
+            elif self._apogee_db.update(kf.vertical_velocity_m_s <= 0.0, t):
                 self._emit(fp.BURNOUT, "inferred at apogee")
                 self._enter_apogee(t)
             return
-        if self.track == Phase.COAST:
-            if self._apogee(t):
+        if track == _COAST:
+            if self._apogee_db.update(kf.vertical_velocity_m_s <= 0.0, t):
                 self._enter_apogee(t)
             return
-        if self.track == Phase.APOGEE:
+        if track == _APOGEE:
             if t >= self.t_apogee_s + r.drogue_delay_s - 1e-12:
                 self._deploy(DROGUE_STAGE)
                 self.track = Phase.DROGUE
             return
-        if self.track == Phase.DROGUE:
+        if track == _DROGUE:
             if (kf.altitude_m <= r.main_altitude_m and kf.vertical_velocity_m_s < 0.0
                     and t >= self.t_drogue_s + r.main_min_delay_s - 1e-12):
                 self._deploy(MAIN_STAGE)
                 self.track = Phase.MAIN
-        if self.track in (Phase.DROGUE, Phase.MAIN):
-            g = self.params.estimator.gravity_m_s2
+        if self.track in fp.UNDER_CANOPY:
             at_rest = self._landed_db.update(
-                abs(self._f_norm_m_s2 - g) < r.landed_accel_tolerance_m_s2, t)
+                abs(self._f_norm_m_s2 - self._g) < r.landed_accel_tolerance_m_s2, t)
             slope = self._baro_slope.slope()
             if at_rest and slope is not None and abs(slope) < r.landed_speed_m_s:
                 self.track = Phase.LANDED
@@ -633,67 +747,87 @@ class FlightComputer(Component):
                 self.igniter_fire = False
                 self._emit(fp.LANDED, f"at estimated altitude {kf.altitude_m:.1f} m")
 
-    def _apogee(self, t: float) -> bool:
-        return self._apogee_db.update(self.kf.vertical_velocity_m_s <= 0.0, t)
-
     def _enter_apogee(self, t: float) -> None:
         self.track = Phase.APOGEE
         self.t_apogee_s = t
         self._emit(fp.APOGEE, f"estimated apogee {self.apogee_estimate_m:.1f} m above the pad")
-        if self.params.recovery.drogue_delay_s == 0.0:
+        if self._rc.drogue_delay_s == 0.0:
             self._deploy(DROGUE_STAGE)
             self.track = Phase.DROGUE
 
     def _deploy(self, stage: int) -> None:
         self._recovery_out.append(stage)
+        where = f"at estimated altitude {self._filter.altitude_m:.1f} m"
         if stage == DROGUE_STAGE:
             self.drogue_deployed = True
             self.t_drogue_s = self._t_now_s
-            self._emit(fp.DROGUE_DEPLOYED, f"at estimated altitude {self.kf.altitude_m:.1f} m")
+            self._emit(fp.DROGUE_DEPLOYED, where)
         else:
             self.main_deployed = True
-            self._emit(fp.MAIN_DEPLOYED, f"at estimated altitude {self.kf.altitude_m:.1f} m")
+            self._emit(fp.MAIN_DEPLOYED, where)
 
     # ---- outputs
     def _outputs(self, t_ns: int, t: float) -> Outputs:
-        hdr = header(t_ns)
-        out: Outputs = {VALVE_CMD: [], IGNITER_CMD: [], RECOVERY_CMD: [], FC_EVENTS: [],
-                        FC_STATE: []}
+        """This step's messages, canonical as built (see ``canonical_outputs``): every
+        field, Python scalars, a header dict of its own per message."""
+        valve: list[Msg] = []
+        igniter: list[Msg] = []
+        recovery: list[Msg] = []
+        events: list[Msg] = []
         if self._first_step or self._sent_valve != self.valve_position:
-            out[VALVE_CMD].append({"header": dict(hdr), "position": float(self.valve_position)})
+            valve.append({"header": header(t_ns), "position": float(self.valve_position)})
             self._sent_valve = self.valve_position
         if self._first_step or self._sent_igniter != self.igniter_fire:
-            out[IGNITER_CMD].append({"header": dict(hdr), "fire": bool(self.igniter_fire)})
+            igniter.append({"header": header(t_ns), "fire": bool(self.igniter_fire)})
             self._sent_igniter = self.igniter_fire
         self._first_step = False
-        out[RECOVERY_CMD] = [{"header": dict(hdr), "stage": s} for s in self._recovery_out]
-        self._recovery_out = []
-        out[FC_EVENTS] = [{"header": dict(hdr), "name": n, "detail": d} for n, d in self._events]
-        self._events = []
-        out[FC_STATE] = [self._state_msg(hdr, t)]
-        return out
+        if self._recovery_out:
+            recovery = [{"header": header(t_ns), "stage": s} for s in self._recovery_out]
+            self._recovery_out = []
+        if self._events:
+            events = [{"header": header(t_ns), "name": n, "detail": d} for n, d in self._events]
+            self._events = []
+        return {VALVE_CMD: valve, IGNITER_CMD: igniter, RECOVERY_CMD: recovery,
+                FC_EVENTS: events, FC_STATE: [self._state_msg(int(t_ns), t)]}
 
-    def _state_msg(self, hdr: dict[str, Any], t: float) -> dict[str, Any]:
-        kf, q = self.kf, self.q
-        return {
-            "header": dict(hdr),
-            "phase": int(self.phase),
-            "track_phase": int(self.track),
-            "armed": bool(self.armed),
-            "abort_reason": self.abort_reason,
-            "flight_time_s": 0.0 if self.t_liftoff_s is None else t - self.t_liftoff_s,
-            "altitude_m": kf.altitude_m,
-            "altitude_sigma_m": kf.altitude_sigma_m,
-            "vertical_velocity_m_s": kf.vertical_velocity_m_s,
-            "vertical_acceleration_m_s2": self._accel_up - kf.accel_bias_m_s2,
-            "accel_bias_m_s2": kf.accel_bias_m_s2,
-            "apogee_altitude_m": self.apogee_estimate_m,
-            "attitude_w": q.w, "attitude_x": q.x, "attitude_y": q.y, "attitude_z": q.z,
-            "tilt_rad": att.tilt_rad(q),
-            "chamber_pressure_pa": self.chamber_pa if math.isfinite(self.chamber_pa) else 0.0,
-            "tank_pressure_pa": self.tank_pa if math.isfinite(self.tank_pa) else 0.0,
-            "valve_position": float(self.valve_position),
-            "igniter_fire": bool(self.igniter_fire),
-            "drogue_deployed": self.drogue_deployed,
-            "main_deployed": self.main_deployed,
-        }
+    def _state_msg(self, stamp_ns: int, t: float) -> Msg:
+        """hybrid_msgs/FlightState: a copy of :data:`_FLIGHT_STATE` with every field set."""
+        kf, q = self._filter, self._att
+        track = self.track
+        bias = kf.accel_bias_m_s2
+        chamber_pa, tank_pa = self.chamber_pa, self.tank_pa
+        m = _FLIGHT_STATE.copy()
+        m["header"] = {"stamp": stamp_ns, "frame_id": ""}  # base.header, inlined
+        m["phase"] = int(Phase.ABORT if self.aborted else track)  # self.phase, inlined
+        m["track_phase"] = int(track)
+        m["armed"] = bool(self.armed)
+        m["abort_reason"] = self.abort_reason
+        m["flight_time_s"] = 0.0 if self.t_liftoff_s is None else t - self.t_liftoff_s
+        m["altitude_m"] = kf.altitude_m
+        m["altitude_sigma_m"] = kf.altitude_sigma_m
+        m["vertical_velocity_m_s"] = kf.vertical_velocity_m_s
+        m["vertical_acceleration_m_s2"] = self._accel_up - bias
+        m["accel_bias_m_s2"] = bias
+        m["apogee_altitude_m"] = self.apogee_estimate_m
+        m["attitude_w"] = q.w
+        m["attitude_x"] = q.x
+        m["attitude_y"] = q.y
+        m["attitude_z"] = q.z
+        m["tilt_rad"] = att.tilt_rad(q)
+        m["chamber_pressure_pa"] = chamber_pa if math.isfinite(chamber_pa) else 0.0
+        m["tank_pressure_pa"] = tank_pa if math.isfinite(tank_pa) else 0.0
+        m["valve_position"] = float(self.valve_position)
+        m["igniter_fire"] = bool(self.igniter_fire)
+        m["drogue_deployed"] = self.drogue_deployed
+        m["main_deployed"] = self.main_deployed
+        return m
+
+
+#: hybrid_msgs/FlightState with every field, in .msg order. Each /fc/state message is a copy
+#: with all values set: copying a dict costs a fraction of building one of 23 entries.
+_FLIGHT_STATE: dict[str, Any] = dict.fromkeys((
+    "header", "phase", "track_phase", "armed", "abort_reason", "flight_time_s", "altitude_m",
+    "altitude_sigma_m", "vertical_velocity_m_s", "vertical_acceleration_m_s2",
+    "accel_bias_m_s2", "apogee_altitude_m", "attitude_w", "attitude_x", "attitude_y",
+    "attitude_z", "tilt_rad", "chamber_pressure_pa", "tank_pressure_pa", "valve_position",
+    "igniter_fire", "drogue_deployed", "main_deployed"))

@@ -35,6 +35,7 @@ class Phase(IntEnum):
 
 GROUND_PHASES = frozenset({Phase.PAD, Phase.ARMED, Phase.IGNITION})
 ABORTABLE = frozenset({Phase.ARMED, Phase.IGNITION, Phase.POWERED, Phase.COAST})
+UNDER_CANOPY = frozenset({Phase.DROGUE, Phase.MAIN})
 
 # /fc/events names (FlightEvent.name).
 ARMED = "ARMED"

@@ -29,6 +29,12 @@ pad (:func:`pressure_altitude_m` minus the pad reading).
 
 The pressure-to-altitude relation is the US Standard Atmosphere 1976 inverted layer by layer
 (the relation a barometric altimeter uses); see :func:`pressure_altitude_m`.
+
+:class:`KalmanState` is the immutable value :func:`predict` and :func:`update_altitude` take
+and return. The flight computer keeps its running estimate in a :class:`VerticalFilter`,
+updated in place at the sensor rates (no object per sample), with ``Q`` looked up per
+interval in a :class:`ProcessNoiseTable`; the functions are written on top of the filter, so
+both give the same bits.
 """
 
 from __future__ import annotations
@@ -44,6 +50,8 @@ __all__ = [
     "G0_M_S2",
     "KalmanParams",
     "KalmanState",
+    "ProcessNoiseTable",
+    "VerticalFilter",
     "initial_state",
     "predict",
     "pressure_altitude_m",
@@ -180,31 +188,129 @@ def process_noise(dt_s: float, params: KalmanParams) -> Cov:
             qa * dt + qb * d3 / 3.0, -qb * d2 / 2.0, qb * dt)
 
 
+class ProcessNoiseTable(dict[float, Cov]):
+    """:func:`process_noise` of one ``params``, memoised by ``dt_s``: ``table[dt_s]``.
+
+    A fixed-rate IMU repeats a handful of intervals (the nominal period, rounded a few
+    different ways by the stamp differences), so a filter stepping at the IMU rate looks
+    ``Q`` up (a plain dict lookup) instead of recomputing it: the values are those of
+    :func:`process_noise`, bit for bit. A missing interval is computed and stored; the table
+    is cleared first when it holds ``max_size`` intervals (an irregular rate).
+    """
+
+    __slots__ = ("params", "max_size")
+
+    def __init__(self, params: KalmanParams, max_size: int = 256) -> None:
+        super().__init__()
+        self.params = params
+        self.max_size = int(max_size)
+
+    def __missing__(self, dt_s: float) -> Cov:
+        if len(self) >= self.max_size:
+            self.clear()
+        q = self[dt_s] = process_noise(dt_s, self.params)
+        return q
+
+
+@dataclass(slots=True)
+class VerticalFilter:
+    """A running filter, changed in place: the state of :class:`KalmanState` with the six
+    covariance entries as fields. The flight computer updates it at the sensor rates (no
+    object per sample); :func:`predict` and :func:`update_altitude` run on it, so both give
+    the same bits. :meth:`state` is the value.
+    """
+
+    altitude_m: float
+    vertical_velocity_m_s: float
+    accel_bias_m_s2: float
+    p00: float
+    p01: float
+    p02: float
+    p11: float
+    p12: float
+    p22: float
+
+    @classmethod
+    def from_state(cls, state: KalmanState) -> VerticalFilter:
+        """A filter starting at ``state``."""
+        return cls(state.altitude_m, state.vertical_velocity_m_s, state.accel_bias_m_s2,
+                   *state.cov)
+
+    def state(self) -> KalmanState:
+        """The current estimate and covariance."""
+        return KalmanState(self.altitude_m, self.vertical_velocity_m_s, self.accel_bias_m_s2,
+                           (self.p00, self.p01, self.p02, self.p11, self.p12, self.p22))
+
+    @property
+    def altitude_sigma_m(self) -> float:
+        """1-sigma of the altitude estimate (as :attr:`KalmanState.altitude_sigma_m`)."""
+        p00 = self.p00
+        return math.sqrt(0.0 if 0.0 > p00 else p00)  # max(p00, 0.0), NaN kept
+
+    def predict(self, accel_up_m_s2: float, dt_s: float, noise: Cov) -> None:
+        """Propagate over ``dt_s`` > 0 with the input ``u`` held constant (see :func:`predict`).
+
+        ``x <- F x + B u``, ``P <- F P F^T + Q`` with the ``F``, ``B`` of the module doc;
+        ``noise`` is ``Q = process_noise(dt_s, params)``.
+        """
+        dt = dt_s
+        c, e = -0.5 * dt * dt, -dt
+        v0 = self.vertical_velocity_m_s
+        a = accel_up_m_s2 - self.accel_bias_m_s2
+        self.altitude_m = self.altitude_m + v0 * dt + 0.5 * a * dt * dt
+        self.vertical_velocity_m_s = v0 + a * dt
+        p00, p01, p02 = self.p00, self.p01, self.p02
+        p11, p12, p22 = self.p11, self.p12, self.p22
+        r00 = p00 + dt * p01 + c * p02
+        r01 = p01 + dt * p11 + c * p12
+        r02 = p02 + dt * p12 + c * p22
+        r11 = p11 + e * p12
+        r12 = p12 + e * p22
+        q00, q01, q02, q11, q12, q22 = noise
+        self.p00 = r00 + dt * r01 + c * r02 + q00
+        self.p01 = r01 + e * r02 + q01
+        self.p02 = r02 + q02
+        self.p11 = r11 + e * r12 + q11
+        self.p12 = r12 + q12
+        self.p22 = p22 + q22
+
+    def update_altitude(self, altitude_m: float, variance_m2: float) -> None:
+        """Kalman update with one altitude sample of variance ``r`` = ``variance_m2``.
+
+        ``K = P H^T / (P00 + r)``, ``x <- x + K (z - h)``, ``P_ij <- P_ij - P_0i P_0j / S``
+        (see :func:`update_altitude`).
+        """
+        p00, p01, p02 = self.p00, self.p01, self.p02
+        s = p00 + variance_m2
+        innovation = altitude_m - self.altitude_m
+        k0, k1, k2 = p00 / s, p01 / s, p02 / s
+        self.p00 = p00 - p00 * k0
+        self.p01 = p01 - p00 * k1
+        self.p02 = p02 - p00 * k2
+        self.p11 = self.p11 - p01 * k1
+        self.p12 = self.p12 - p01 * k2
+        self.p22 = self.p22 - p02 * k2
+        self.altitude_m = self.altitude_m + k0 * innovation
+        self.vertical_velocity_m_s = self.vertical_velocity_m_s + k1 * innovation
+        self.accel_bias_m_s2 = self.accel_bias_m_s2 + k2 * innovation
+
+
 def predict(state: KalmanState, accel_up_m_s2: float, dt_s: float,
-            params: KalmanParams) -> KalmanState:
+            params: KalmanParams, noise: Cov | None = None) -> KalmanState:
     """Propagate over ``dt_s`` with the measured vertical acceleration held constant.
 
     ``P <- F P F^T + Q`` written out for ``F = [[1, dt, c], [0, 1, e], [0, 0, 1]]``,
-    ``c = -dt^2/2``, ``e = -dt`` (scalar arithmetic: this runs at the IMU rate).
+    ``c = -dt^2/2``, ``e = -dt`` (scalar arithmetic: this runs at the IMU rate). ``noise``
+    is ``Q = process_noise(dt_s, params)`` when the caller has it already (a
+    :class:`ProcessNoiseTable`); None computes it.
     """
-    require(dt_s >= 0.0, "dt_s", dt_s, "must be >= 0")
-    if dt_s == 0.0:
+    if not dt_s > 0.0:
+        require(dt_s >= 0.0, "dt_s", dt_s, "must be >= 0")
         return state
     dt = float(dt_s)
-    c, e = -0.5 * dt * dt, -dt
-    a = float(accel_up_m_s2) - state.accel_bias_m_s2
-    h = state.altitude_m + state.vertical_velocity_m_s * dt + 0.5 * a * dt * dt
-    v = state.vertical_velocity_m_s + a * dt
-    p00, p01, p02, p11, p12, p22 = state.cov
-    r00 = p00 + dt * p01 + c * p02
-    r01 = p01 + dt * p11 + c * p12
-    r02 = p02 + dt * p12 + c * p22
-    r11 = p11 + e * p12
-    r12 = p12 + e * p22
-    q = process_noise(dt, params)
-    cov = (r00 + dt * r01 + c * r02 + q[0], r01 + e * r02 + q[1], r02 + q[2],
-           r11 + e * r12 + q[3], r12 + q[4], p22 + q[5])
-    return KalmanState(h, v, state.accel_bias_m_s2, cov)
+    f = VerticalFilter.from_state(state)
+    f.predict(float(accel_up_m_s2), dt, process_noise(dt, params) if noise is None else noise)
+    return f.state()
 
 
 def update_altitude(state: KalmanState, altitude_m: float, params: KalmanParams,
@@ -215,12 +321,6 @@ def update_altitude(state: KalmanState, altitude_m: float, params: KalmanParams,
     (the symmetric form of ``(I - K H) P``).
     """
     r = (params.baro_noise_m if noise_m is None else noise_m) ** 2
-    p00, p01, p02, p11, p12, p22 = state.cov
-    s = p00 + r
-    innovation = float(altitude_m) - state.altitude_m
-    k0, k1, k2 = p00 / s, p01 / s, p02 / s
-    cov = (p00 - p00 * k0, p01 - p00 * k1, p02 - p00 * k2,
-           p11 - p01 * k1, p12 - p01 * k2, p22 - p02 * k2)
-    return KalmanState(state.altitude_m + k0 * innovation,
-                       state.vertical_velocity_m_s + k1 * innovation,
-                       state.accel_bias_m_s2 + k2 * innovation, cov)
+    f = VerticalFilter.from_state(state)
+    f.update_altitude(float(altitude_m), r)
+    return f.state()

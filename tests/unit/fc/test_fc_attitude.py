@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from hybrid_sitl.models import attitude_estimator as att
+from hybrid_sitl.models.errors import ParameterError
 
 
 @pytest.mark.parametrize("tilt_deg", [0.0, 3.0, 15.0, 60.0, 120.0])
@@ -48,3 +49,32 @@ def test_quarter_turn_maps_axes() -> None:
     q = att.integrate_gyro(q, (0.0, 0.0, 1.0), math.pi / 2.0)
     np.testing.assert_allclose(att.rotate_to_world(q, (1.0, 0.0, 0.0)), (0, 1, 0), atol=1e-12)
     assert att.multiply(q, att.Quaternion(q.w, -q.x, -q.y, -q.z)).w == pytest.approx(1.0)
+
+
+def test_attitude_in_place_equals_the_functions() -> None:
+    """The in-place attitude the FC runs gives the functions' quaternions bit for bit."""
+    rng = np.random.default_rng(5)
+    f0 = [9.7, 0.3, -0.8]
+    a = att.Attitude()
+    a.level(*f0)
+    q = att.level_quaternion(f0)
+    assert a.quaternion() == q
+    for k in range(300):
+        w = rng.normal(0.0, 0.5, 3).tolist() if k % 50 else [1e-15, 0.0, -1e-15]
+        a.integrate(*w, 0.005)
+        q = att.integrate_gyro(q, w, 0.005)
+        assert a.quaternion() == q
+        f = rng.normal(0.0, 20.0, 3).tolist()
+        assert att.up_component(a, *f) == att.rotate_to_world(q, f)[2]
+        assert att.tilt_rad(a) == att.tilt_rad(q)
+    assert att.Quaternion(2.0, 0.0, 0.0, 0.0).normalised() == att.IDENTITY
+    a.level(0.0, 0.0, -9.81)  # upside down
+    assert a.quaternion() == att.level_quaternion([0.0, 0.0, -9.81]) == att.Quaternion(
+        0.0, 1.0, 0.0, 0.0)
+
+
+def test_zero_quaternion_and_zero_specific_force_are_rejected() -> None:
+    with pytest.raises(ParameterError, match="quaternion"):
+        att.Quaternion(0.0, 0.0, 0.0, 0.0).normalised()
+    with pytest.raises(ParameterError, match="specific_force_flu"):
+        att.level_quaternion([0.0, 0.0, 0.0])

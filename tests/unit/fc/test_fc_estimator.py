@@ -102,3 +102,46 @@ def test_kalman_params_reject_non_positive_noise() -> None:
     with pytest.raises(ParameterError, match="dt_s"):
         est.predict(est.initial_state(est.KalmanParams()), 0.0, -1.0, est.KalmanParams())
     assert math.isfinite(est.G0_M_S2)
+
+
+def test_process_noise_table_gives_process_noise_bit_for_bit() -> None:
+    """The memo returns exactly process_noise(dt) (the FC looks Q up per IMU interval)."""
+    params = est.KalmanParams()
+    table = est.ProcessNoiseTable(params, max_size=3)
+    for dt in (0.005, 0.0049999999999954525, 0.005, 0.01, 0.02, 0.1, 0.005, 1e-9):
+        assert table[dt] == est.process_noise(dt, params)
+        assert len(table) <= 3
+    assert table.params is params
+
+
+def test_predict_with_a_given_noise_and_dt_zero() -> None:
+    params = est.KalmanParams()
+    s = est.KalmanState(1.0, 2.0, 0.1, (9.0, 0.5, -0.2, 2.0, 0.1, 0.04))
+    q = est.ProcessNoiseTable(params)[0.005]
+    assert est.predict(s, 3.0, 0.005, params, q) == est.predict(s, 3.0, 0.005, params)
+    assert est.predict(s, 3.0, 0.0, params) is s
+    with pytest.raises(ParameterError, match="dt_s"):
+        est.predict(s, 0.0, math.nan, params)
+
+
+def test_vertical_filter_in_place_equals_the_functions() -> None:
+    """The in-place filter the FC runs gives the functional chain's states bit for bit."""
+    params = est.KalmanParams()
+    rng = np.random.default_rng(7)
+    s = est.initial_state(params, altitude_sigma_m=3.0)
+    f = est.VerticalFilter.from_state(s)
+    table = est.ProcessNoiseTable(params)
+    r = params.baro_noise_m ** 2
+    for k in range(400):
+        u, dt = float(rng.normal(5.0, 1.0)), 0.005 * (1.0 + 1e-12 * (k % 3))
+        s = est.predict(s, u, dt, params)
+        f.predict(u, dt, table[dt])
+        if k % 4 == 3:
+            z = float(rng.normal(0.0, 1.5))
+            s = est.update_altitude(s, z, params)
+            f.update_altitude(z, r)
+        assert f.state() == s
+    assert f.altitude_sigma_m == s.altitude_sigma_m
+    for p00 in (-1e-18, 0.0, math.nan):
+        g = est.VerticalFilter(0.0, 0.0, 0.0, p00, 0.0, 0.0, 1.0, 0.0, 1.0)
+        assert repr(g.altitude_sigma_m) == repr(g.state().altitude_sigma_m)
