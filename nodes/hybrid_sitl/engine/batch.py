@@ -9,13 +9,20 @@ Messages are canonicalised (``hybrid_sitl.messages.canonical``: what the graph's
 trip gives) unless their component declares ``canonical_outputs``; with the environment
 variable ``HYBRID_SITL_CHECK_MESSAGES=1`` (the test suite sets it) those are canonicalised
 too and any difference stops the run with :class:`NonCanonicalMessage`.
+
+The cyclic garbage collector is paused while the steps run (:func:`gc_paused`): the records
+are tens of thousands of dicts that live to the end of the run, and each full collection
+walks them all (about 40 ms each, three per 20 s flight); the step loop makes no reference
+cycles, so reference counting frees everything it drops.
 """
 
 from __future__ import annotations
 
+import gc
 import os
 import time
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterator, Mapping
+from contextlib import contextmanager
 from dataclasses import dataclass
 from functools import partial
 from typing import Any
@@ -71,6 +78,18 @@ class BatchResult:
     summary: dict[str, Any]
 
 
+@contextmanager
+def gc_paused() -> Iterator[None]:
+    """Pause the cyclic garbage collector (if it runs) for the block; restore it after."""
+    was_enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was_enabled:
+            gc.enable()
+
+
 def scenario_nodes(scenario: Mapping[str, Any]) -> tuple[str, ...]:
     """The component nodes a scenario runs (a node runs when its section exists), ours in
     ``ORDER`` first, then sections naming a ``component_class`` in file order."""
@@ -109,41 +128,15 @@ def build_components(scenario: Mapping[str, Any], nodes: tuple[str, ...],
     return comps
 
 
-def run_batch(scenario: Mapping[str, Any], *, seed: int | None = None,
-              t_end_s: float | None = None, nodes: tuple[str, ...] | None = None,
-              scenario_name: str = "", progress: Callable[[float], None] | None = None
-              ) -> BatchResult:
-    """Run ``scenario`` (as returned by ``params.load_yaml``) in-process; see module doc."""
-    run, clock = build_run(scenario, seed, t_end_s)
-    nodes = scenario_nodes(scenario) if nodes is None else nodes
-    comps = build_components(scenario, nodes, run)
-    conductor = Conductor(run, clock)
-    records: list[Record] = []
+def _step_loop(plan: list[tuple[Component, tuple[str, ...], list[tuple[str, Any]], str]],
+               conductor: Conductor, records: list[Record],
+               progress: Callable[[float], None] | None) -> int:
+    """Step every component until the conductor ends the run; returns the last step."""
     previous: dict[str, list[dict[str, Any]]] = {}
-    # per component: its published topics with their types, looked up once
-    check = os.environ.get(CHECK_ENV) == "1"
-    # per component: its inputs, its published topics (with their types and how a message
-    # becomes what the graph delivers), looked up once
-    plan = []
-    for comp in comps:
-        node = f"/{comp.name}"
-        pubs = []
-        for name in comp.publishes:
-            typename = topics.topic(name).type
-            if not comp.canonical_outputs:
-                convert: Callable[[dict[str, Any]], dict[str, Any]] | None = partial(
-                    canonical, typename)
-            elif check:
-                convert = partial(_checked, node, name, typename)
-            else:
-                convert = None
-            pubs.append((name, convert))
-        plan.append((comp, comp.subscribes, pubs, node))
     empty: list[dict[str, Any]] = []
     append = records.append
     clock_topic, step_done = topics.CLOCK_TOPIC, topics.STEP_DONE
     time_ns, is_last = conductor.time_ns, conductor.is_last
-    wall0 = time.perf_counter()
     step = 0
     while True:
         t_ns = time_ns(step)
@@ -173,6 +166,40 @@ def run_batch(scenario: Mapping[str, Any], *, seed: int | None = None,
             break
         previous = current
         step += 1
+    return step
+
+
+def run_batch(scenario: Mapping[str, Any], *, seed: int | None = None,
+              t_end_s: float | None = None, nodes: tuple[str, ...] | None = None,
+              scenario_name: str = "", progress: Callable[[float], None] | None = None
+              ) -> BatchResult:
+    """Run ``scenario`` (as returned by ``params.load_yaml``) in-process; see module doc."""
+    run, clock = build_run(scenario, seed, t_end_s)
+    nodes = scenario_nodes(scenario) if nodes is None else nodes
+    comps = build_components(scenario, nodes, run)
+    conductor = Conductor(run, clock)
+    records: list[Record] = []
+    check = os.environ.get(CHECK_ENV) == "1"
+    # per component: its inputs, its published topics (with their types and how a message
+    # becomes what the graph delivers), looked up once
+    plan = []
+    for comp in comps:
+        node = f"/{comp.name}"
+        pubs = []
+        for name in comp.publishes:
+            typename = topics.topic(name).type
+            if not comp.canonical_outputs:
+                convert: Callable[[dict[str, Any]], dict[str, Any]] | None = partial(
+                    canonical, typename)
+            elif check:
+                convert = partial(_checked, node, name, typename)
+            else:
+                convert = None
+            pubs.append((name, convert))
+        plan.append((comp, comp.subscribes, pubs, node))
+    wall0 = time.perf_counter()
+    with gc_paused():
+        step = _step_loop(plan, conductor, records, progress)
     wall = time.perf_counter() - wall0
     sim_time_s = ns_to_s(conductor.time_ns(step))
     summary = summarize(
