@@ -203,6 +203,35 @@ def run_rocketpy(t_end_s: float | None = None, max_time_step_s: float = math.inf
                       float(flight.out_of_rail_velocity), wall)
 
 
+def component_times(step_s: float = 0.005, substep_s: float = 0.005) -> dict[str, float]:
+    """One more batch run with each component's ``step`` timed: seconds per component and
+    ``run_batch`` in all (the rest is the engine loop, the records, building and the
+    summary). The timers cost about 1 us per call, so this run is not the timed one."""
+    from hybrid_sitl.engine import batch
+
+    spent: dict[str, float] = {}
+    build = batch.build_components
+
+    def timed_build(*args: Any) -> list[Any]:
+        comps = build(*args)
+        for comp in comps:
+            def step(t_ns: int, inputs: Any, _step: Any = comp.step, _name: str = comp.name
+                     ) -> Any:
+                t0 = time.perf_counter()
+                out = _step(t_ns, inputs)
+                spent[_name] = spent.get(_name, 0.0) + time.perf_counter() - t0
+                return out
+            comp.step = step
+        return comps
+
+    batch.build_components = timed_build
+    try:
+        spent["run_batch"] = run_ours(step_s, substep_s).wall_s
+    finally:
+        batch.build_components = build
+    return spent
+
+
 def main() -> None:
     """Fly both and print the comparison and the wall times (best of three each)."""
     rp = min((run_rocketpy() for _ in range(3)), key=lambda r: r.wall_s)
@@ -215,6 +244,12 @@ def main() -> None:
             print(f"{name:24s}{a:12.3f}{b:12.3f}{100 * (b - a) / a:9.3f}")
         print(f"{'wall_s':24s}{rp.wall_s:12.3f}{ours.wall_s:12.3f}")
         print(f"ratio ours/RocketPy wall time: {ours.wall_s / rp.wall_s:.3f}")
+    spent = component_times()
+    total = spent.pop("run_batch")
+    spent["engine, records, summary"] = total - sum(spent.values())
+    print("\nwhere our time goes (one instrumented run, bus and substep 5 ms):")
+    for name, seconds in spent.items():
+        print(f"  {name:26s}{seconds:8.3f} s {100 * seconds / total:5.1f} %")
 
 
 if __name__ == "__main__":

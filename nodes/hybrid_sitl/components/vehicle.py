@@ -186,13 +186,7 @@ class _Truth(NamedTuple):
 Loads = Callable[..., tuple[float, float, float, float, float, float]]
 
 
-def _fields(msg: dict[str, Any] | None, *names: str, default: float = 0.0) -> float:
-    """The first of ``names`` present in ``msg`` (field names agreed with feed/motor)."""
-    if msg:
-        for n in names:
-            if n in msg:
-                return float(msg[n])
-    return default
+_NO_MSG: dict[str, Any] = {}
 
 
 def _vec(v: np.ndarray) -> dict[str, float]:
@@ -282,12 +276,14 @@ class Vehicle(Component):
     # --- inputs --------------------------------------------------------------------------
 
     def _update_mass(self, feed: dict[str, Any] | None, motor: dict[str, Any] | None) -> None:
-        liquid = _fields(feed, "liquid_mass_kg", "liquid_n2o_kg", "liquid_oxidiser_mass_kg")
-        vapour = _fields(feed, "vapour_mass_kg", "vapour_n2o_kg", "vapour_oxidiser_mass_kg")
-        helium = _fields(feed, "helium_mass_kg", "helium_kg")
-        rho_l = _fields(feed, "liquid_density_kg_m3", default=800.0)
-        grain = _fields(motor, "propellant_mass_kg", "grain_mass_kg")
-        port = _fields(motor, "port_diameter_m", default=0.0)
+        f = feed or _NO_MSG
+        m = motor or _NO_MSG
+        liquid = float(f.get("liquid_mass_kg", 0.0))
+        vapour = float(f.get("vapour_mass_kg", 0.0))
+        helium = float(f.get("helium_mass_kg", 0.0))
+        rho_l = float(f.get("liquid_density_kg_m3", 800.0))
+        grain = float(m.get("propellant_mass_kg", m.get("grain_mass_kg", 0.0)))
+        port = float(m.get("port_diameter_m", 0.0))
         key = (liquid, vapour, helium, rho_l, grain, port)
         if key == self._mass_key:
             return
