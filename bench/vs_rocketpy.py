@@ -14,7 +14,9 @@ building its Functions, ours building the components (from the scenario dict) an
 countdown on the pad (1.1 s of simulated time before ignition).
 
 Run: ``PYTHONPATH=nodes python bench/vs_rocketpy.py`` prints apogee, apogee time, maximum
-speed, rail-exit speed, both wall times and their ratio. ``tests/validation/
+speed, rail-exit speed, both wall times and their ratio, then where our time goes (one more
+run with each component's step timed: flight computer, motor, vehicle, and the engine loop
+with its records and the summary). ``tests/validation/
 test_rocketpy_crosscheck.py`` imports this module for the same two flights.
 """
 

@@ -403,11 +403,6 @@ class Vehicle(Component):
         return sum(c.drag_area_m2(t_s) for c in self._chutes.values()
                    if c is not None and c.deployed)
 
-    def _wind_enu(self, t_s: float, z: float) -> np.ndarray:
-        if self._calm or self.params.mode != "6dof":
-            return _ZERO3
-        return self._wind.velocity_enu(t_s, max(z, 0.0))
-
     def _held_key(self) -> tuple[Any, ...]:
         """Everything ``_loads`` binds that can change between bus steps."""
         h = self.held
