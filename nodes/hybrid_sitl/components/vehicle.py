@@ -25,12 +25,12 @@ Publishes (stamped at the step time unless said otherwise)
   substep), ``altitude_m`` (CG above the pad), ``speed_m_s``, and for TOUCHDOWN
   ``east_m``, ``north_m``, ``distance_m``.
 
-Parameters (``VehicleParams``): ``mode`` ("6dof" | "1dof" | "3dof_attitude"), ``step_s``
-(bus period), ``substep_s`` (RK4 step inside the bus step, inputs held constant),
-``mass`` (MassParams), ``aero`` (AeroParams; absent: vacuum), ``rail``, ``gravity``,
-``atmosphere``, ``wind``, ``drogue`` / ``main`` (ParachuteParams; absent: none),
-``thrusters`` (parallel lists), ``imu`` / ``baro`` / ``gps`` (absent: not simulated),
-``initial_omega_flu_rad_s``, ``burnout_thrust_fraction``.
+Parameters (``VehicleParams``, in ``components.vehicle_params``): ``mode`` ("6dof" |
+"1dof" | "3dof_attitude"), ``step_s`` (bus period), ``substep_s`` (RK4 step inside the bus
+step, inputs held constant), ``mass`` (MassParams), ``aero`` (AeroParams; absent: vacuum),
+``rail``, ``gravity``, ``atmosphere``, ``wind``, ``drogue`` / ``main`` (ParachuteParams;
+absent: none), ``thrusters`` (parallel lists), ``imu`` / ``baro`` / ``gps`` (absent: not
+simulated), ``initial_omega_flu_rad_s``, ``burnout_thrust_fraction``.
 
 Modes: 6-DOF (quaternion; rail-constrained until the CG has travelled the rail length);
 1-DOF vertical (VT paper section 1.4: thrust, drag and parachutes along the vertical, wind
@@ -54,29 +54,25 @@ from __future__ import annotations
 import math
 import warnings
 from collections.abc import Callable
-from dataclasses import dataclass, field
-from typing import Any, ClassVar, Literal, NamedTuple
+from dataclasses import dataclass
+from typing import Any, ClassVar, NamedTuple
 
 import numpy as np
 
 from hybrid_sitl import topics
 from hybrid_sitl.components.base import Component, Inputs, Outputs, component_rng
+from hybrid_sitl.components.vehicle_params import ThrusterLayout, VehicleParams
 from hybrid_sitl.models import ground, rail
 from hybrid_sitl.models import rigid_body as rb
-from hybrid_sitl.models.aero import AeroParams
 from hybrid_sitl.models.aero_tables import TabulatedAero
-from hybrid_sitl.models.atmosphere import (
-    AtmosphereParams,
-    AtmosphereState,
-    FastAtmosphere,
-)
-from hybrid_sitl.models.errors import ModelWarning, ParameterError, require, require_range
-from hybrid_sitl.models.gravity import GravityParams, gravity_m_s2
+from hybrid_sitl.models.atmosphere import AtmosphereState, FastAtmosphere
+from hybrid_sitl.models.errors import ModelWarning, ParameterError
+from hybrid_sitl.models.gravity import gravity_m_s2
 from hybrid_sitl.models.integrator import rk4_step, rk4_step_floats
-from hybrid_sitl.models.mass_properties import MassParams, MassState, mass_properties
-from hybrid_sitl.models.parachute import Parachute, ParachuteParams
-from hybrid_sitl.models.sensors import Barometer, BaroParams, Gps, GpsParams, Imu, ImuParams
-from hybrid_sitl.models.wind import WindModel, WindParams
+from hybrid_sitl.models.mass_properties import MassState, mass_properties
+from hybrid_sitl.models.parachute import Parachute
+from hybrid_sitl.models.sensors import Barometer, Gps, Imu
+from hybrid_sitl.models.wind import WindModel
 from hybrid_sitl.timebase import NS_PER_S, ns_to_s
 
 __all__ = ["ThrusterLayout", "Vehicle", "VehicleParams"]
@@ -84,77 +80,6 @@ __all__ = ["ThrusterLayout", "Vehicle", "VehicleParams"]
 DROGUE = 1
 MAIN = 2
 _ZERO3 = np.zeros(3)
-
-
-@dataclass(frozen=True, slots=True)
-class ThrusterLayout:
-    """ACS thrusters: position (x from the nose, y, z in FLU) and thrust direction (FLU),
-    one entry per thruster in each list, in the order of ThrusterState's ``thrust_n``."""
-
-    position_from_nose_m: tuple[float, ...] = ()
-    position_y_m: tuple[float, ...] = ()
-    position_z_m: tuple[float, ...] = ()
-    direction_x: tuple[float, ...] = ()
-    direction_y: tuple[float, ...] = ()
-    direction_z: tuple[float, ...] = ()
-
-    def __post_init__(self) -> None:
-        n = len(self.position_from_nose_m)
-        for name in ("position_y_m", "position_z_m", "direction_x", "direction_y",
-                     "direction_z"):
-            require(len(getattr(self, name)) == n, name, getattr(self, name),
-                    f"must have one entry per thruster ({n})")
-        for i in range(n):
-            d = math.sqrt(self.direction_x[i] ** 2 + self.direction_y[i] ** 2
-                          + self.direction_z[i] ** 2)
-            require(d > 0.0, f"direction_x[{i}]", (self.direction_x[i], self.direction_y[i],
-                                                   self.direction_z[i]),
-                    "thrust direction must be a non-zero vector")
-
-    @property
-    def count(self) -> int:
-        """Number of thrusters."""
-        return len(self.position_from_nose_m)
-
-    def directions_flu(self) -> np.ndarray:
-        """Unit thrust directions, shape (n, 3)."""
-        d = np.array([self.direction_x, self.direction_y, self.direction_z], float).T
-        return d / np.linalg.norm(d, axis=1, keepdims=True) if self.count else d.reshape(0, 3)
-
-
-@dataclass(frozen=True, slots=True)
-class VehicleParams:
-    """Everything the vehicle node needs (see the module docstring)."""
-
-    mass: MassParams
-    aero: AeroParams | None = None
-    mode: Literal["6dof", "1dof", "3dof_attitude"] = "6dof"
-    step_s: float = 0.005
-    substep_s: float = 0.005
-    rail: rail.RailParams = field(default_factory=rail.RailParams)
-    gravity: GravityParams = field(default_factory=GravityParams)
-    atmosphere: AtmosphereParams = field(default_factory=AtmosphereParams)
-    wind: WindParams = field(default_factory=WindParams)
-    drogue: ParachuteParams | None = None
-    main: ParachuteParams | None = None
-    thrusters: ThrusterLayout = field(default_factory=ThrusterLayout)
-    imu: ImuParams | None = None
-    baro: BaroParams | None = None
-    gps: GpsParams | None = None
-    initial_omega_flu_rad_s: tuple[float, float, float] = (0.0, 0.0, 0.0)
-    burnout_thrust_fraction: float = 0.01
-
-    def __post_init__(self) -> None:
-        require(self.mode in ("6dof", "1dof", "3dof_attitude"), "mode", self.mode,
-                "must be '6dof', '1dof' or '3dof_attitude'")
-        require_range("step_s", self.step_s, 1e-5, 1.0)
-        require_range("substep_s", self.substep_s, 1e-6, 1.0)
-        require_range("burnout_thrust_fraction", self.burnout_thrust_fraction, 0.0, 0.5)
-        if self.aero is not None:
-            require(abs(self.aero.body_length_m - self.mass.body_length_m)
-                    <= 1e-6 * self.mass.body_length_m, "aero.body_length_m",
-                    self.aero.body_length_m,
-                    f"must equal mass.body_length_m = {self.mass.body_length_m:g}")
 
 
 @dataclass(slots=True)
@@ -187,10 +112,6 @@ Loads = Callable[..., tuple[float, float, float, float, float, float]]
 
 
 _NO_MSG: dict[str, Any] = {}
-
-
-def _vec(v: np.ndarray) -> dict[str, float]:
-    return {"x": float(v[0]), "y": float(v[1]), "z": float(v[2])}
 
 
 class Vehicle(Component):
@@ -780,14 +701,6 @@ class Vehicle(Component):
 
     def finished(self) -> bool:
         return self.landed
-
-
-def _rot(q: np.ndarray) -> tuple[float, ...]:
-    """Row-major entries of R(q) as floats."""
-    w, x, y, z = q.tolist()
-    return (1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y - w * z), 2.0 * (x * z + w * y),
-            2.0 * (x * y + w * z), 1.0 - 2.0 * (x * x + z * z), 2.0 * (y * z - w * x),
-            2.0 * (x * z - w * y), 2.0 * (y * z + w * x), 1.0 - 2.0 * (x * x + y * y))
 
 
 def _last(inputs: Inputs, topic: str) -> dict[str, Any] | None:
