@@ -295,10 +295,8 @@ class FlightComputer(Component):
         t = ns_to_s(t_ns)
         self._t_now_s = t
         imu, baro = inputs.get(IMU), inputs.get(BARO)
-        if baro or (imu and len(imu) > 1):
+        if imu or baro:
             self._process_motion(imu or (), baro or ())
-        elif imu:  # the usual step: one IMU sample
-            self._on_imu(imu[0])
         tank, chamber = inputs.get(TANK_PRESSURE), inputs.get(CHAMBER_PRESSURE)
         if tank or chamber:
             self._process_pressures(tank or (), chamber or ())

@@ -194,9 +194,7 @@ class Motor(Component):
         self._acs_rng = component_rng(self.seed, "motor.acs")
         self._next_sample_s = 0.0
         sp = p.chamber_pressure_sensor
-        sensor = pt.initial_state(p.default_ambient_pressure_pa)
-        self._sensor_pa, self._sensor_rate_pa_s = sensor.pressure_pa, sensor.rate_pa_s
-        self._sensor_update: dict[float, tuple[float, ...]] = {}     # by step [s]
+        self._sensor = pt.initial_state(p.default_ambient_pressure_pa)
         self._sample_period_s = 1.0 / sp.rate_hz
         self._sample_variance_pa2 = float(sp.noise_std_pa ** 2)
         self._thrusters = [acs.ThrusterState() for _ in range(p.acs.count)]
@@ -230,7 +228,8 @@ class Motor(Component):
                 self._advance_chamber(dt)
             else:
                 self._advance_curve(dt)
-            self._advance_sensor(self.chamber_pressure_pa(), dt)
+            self._sensor = pt.advance(self._sensor, self.chamber_pressure_pa(), dt,
+                                      self.params.chamber_pressure_sensor)
         self._t_s = t_s
         motor_msg = self._chamber_msg(t_ns) if self._curve is None else self._curve_msg(t_ns)
         out: Outputs = {topics.MOTOR_STATE: [motor_msg],
@@ -410,40 +409,13 @@ class Motor(Component):
         """One chamber pressure transducer reading (models/pressure_transducer.py: lagged
         pressure + bias + seeded noise, ``pt.reading``), due at ``t_s``; the next is due one
         sample period later."""
-        sp: pt.TransducerParams = self.params.chamber_pressure_sensor
-        noise = self._sensor_rng.normal(0.0, sp.noise_std_pa) if sp.noise_std_pa > 0.0 else 0.0
-        value = float(self._sensor_pa + sp.bias_pa + noise)
+        value = float(pt.reading(self._sensor, self.params.chamber_pressure_sensor,
+                                 self._sensor_rng))
         while self._next_sample_s <= t_s + 1e-12:
             self._next_sample_s += self._sample_period_s
         return {"header": header(t_ns, "chamber"), "fluid_pressure": value,
                 "variance": self._sample_variance_pa2}
 
-    def _advance_sensor(self, true_pressure_pa: float, dt_s: float) -> None:
-        """The transducer's lag (``pt.advance``) over ``dt_s`` > 0 with the true pressure
-        held at ``true_pressure_pa``, its coefficients cached per step size.
-
-        The transducer is linear: sensed pressure y and rate v follow
-        ``y' = a_yy y + a_yv v + b_y u``, ``v' = a_vy y + a_vv v + b_v u`` for the input u
-        held over the step. The six coefficients are pt.advance's own results for unit
-        states and input (exact: the other terms are products with zero), so this gives
-        its numbers bit for bit without its per-call numpy scalars.
-        """
-        coeffs = self._sensor_update.get(dt_s)
-        if coeffs is None:
-            sp: pt.TransducerParams = self.params.chamber_pressure_sensor
-            unit_y = pt.advance(pt.TransducerState(1.0, 0.0), 0.0, dt_s, sp)
-            unit_v = pt.advance(pt.TransducerState(0.0, 1.0), 0.0, dt_s, sp)
-            unit_u = pt.advance(pt.TransducerState(0.0, 0.0), 1.0, dt_s, sp)
-            coeffs = (float(unit_y.pressure_pa), float(unit_v.pressure_pa),
-                      float(unit_u.pressure_pa), float(unit_y.rate_pa_s),
-                      float(unit_v.rate_pa_s), float(unit_u.rate_pa_s))
-            if len(self._sensor_update) >= 64:       # a few step sizes in a lockstep run
-                self._sensor_update.clear()
-            self._sensor_update[dt_s] = coeffs
-        a_yy, a_yv, b_y, a_vy, a_vv, b_v = coeffs
-        y, v = self._sensor_pa, self._sensor_rate_pa_s
-        self._sensor_pa = a_yy * y + a_yv * v + b_y * true_pressure_pa
-        self._sensor_rate_pa_s = a_vy * y + a_vv * v + b_v * true_pressure_pa
 
 
 # hybrid_msgs/MotorState: every field in .msg order with the value of an idle motor (the

@@ -467,9 +467,7 @@ class Vehicle(Component):
         return _Truth(accel, air, g, wind, v_air, coeffs, chutes, r)
 
     def _rate(self, t_s: float, s: Any) -> Any:
-        if isinstance(s, rb.RigidBodyState):
-            return rb.RigidBodyRate(*np.split(np.array(self._rate6(t_s, s.packed.tolist())),
-                                              [3, 6, 10]))
+        """Rates of the 1-DOF and 3-DOF states (6-DOF: ``_rate6`` on the packed floats)."""
         force, moment = self._force_moment(t_s, s)
         body = self.held.body
         if isinstance(s, rb.VerticalState):
@@ -528,8 +526,7 @@ class Vehicle(Component):
             s = nxt
             self.state = s
             if six_dof and on_rail and not self.on_rail:
-                self._bound_key = None   # off the rail: free flight
-                self._bind_loads()
+                self._bind_loads()   # off the rail: free flight
             self._sample_sensors(t0_ns + span_ns * (i + 1) // n, s)
 
     def _transitions(self, t: float, dt: float, s0: Any, s1: Any) -> bool:

@@ -63,14 +63,17 @@ def initial_state(pressure_pa: float) -> TransducerState:
 
 
 @lru_cache(maxsize=64)
-def _zoh(zeta: float, wn: float, dt_s: float) -> tuple[np.ndarray, np.ndarray]:
+def _zoh(zeta: float, wn: float, dt_s: float) -> tuple[float, float, float, float, float, float]:
+    """The zero-order-hold discretisation over ``dt_s`` as floats (a_yy, a_yv, b_y, a_vy,
+    a_vv, b_v), computed once per step size: the matrix exponential of [[A, B], [0, 0]] dt."""
     a = np.array([[0.0, 1.0], [-wn * wn, -2.0 * zeta * wn]])
     b = np.array([[0.0], [wn * wn]])
     m = np.zeros((3, 3))
     m[:2, :2] = a * dt_s
     m[:2, 2:] = b * dt_s
     e = expm(m)
-    return e[:2, :2].copy(), e[:2, 2].copy()
+    return (float(e[0, 0]), float(e[0, 1]), float(e[0, 2]),
+            float(e[1, 0]), float(e[1, 1]), float(e[1, 2]))
 
 
 def advance(s: TransducerState, true_pressure_pa: float, dt_s: float,
@@ -78,10 +81,10 @@ def advance(s: TransducerState, true_pressure_pa: float, dt_s: float,
     """The filter state ``dt_s`` later with the true pressure held at ``true_pressure_pa``."""
     if dt_s <= 0.0:
         return s
-    ad, bd = _zoh(p.damping_ratio, p.natural_frequency_rad_s, dt_s)
+    a_yy, a_yv, b_y, a_vy, a_vv, b_v = _zoh(p.damping_ratio, p.natural_frequency_rad_s, dt_s)
     y, v = s.pressure_pa, s.rate_pa_s
-    return TransducerState(ad[0, 0] * y + ad[0, 1] * v + bd[0] * true_pressure_pa,
-                           ad[1, 0] * y + ad[1, 1] * v + bd[1] * true_pressure_pa)
+    return TransducerState(a_yy * y + a_yv * v + b_y * true_pressure_pa,
+                           a_vy * y + a_vv * v + b_v * true_pressure_pa)
 
 
 def reading(s: TransducerState, p: TransducerParams, rng: np.random.Generator) -> float:
