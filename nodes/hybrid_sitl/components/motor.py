@@ -304,13 +304,17 @@ class Motor(Component):
         return h
 
     def _advance_curve(self, dt: float) -> None:
+        """The curve from its ignition: the grain counts as fed (no oxidiser model) and
+        can burn until the curve ends, so ``burning`` falls at its end and the igniter is
+        spent after ``igniter_burn_time_s``, as in chamber mode."""
         assert self._curve is not None
         p: MotorParams = self.params
-        if self._ignition_t_s is None:
-            ig = ign.advance(self._ignition, math.inf, True, dt, p.ignition)
-            self._ignition = ig
-            if ig.lit:
-                self._ignition_t_s = self._t_s + dt
+        t_end = self._t_s + dt
+        can_burn = (self._ignition_t_s is None
+                    or t_end - self._ignition_t_s < self._curve.burn_time_s)
+        self._ignition = ign.advance(self._ignition, math.inf, can_burn, dt, p.ignition)
+        if self._ignition_t_s is None and self._ignition.lit:
+            self._ignition_t_s = t_end
         if self._ignition_t_s is not None:
             t_rel = self._t_s + dt - self._ignition_t_s
             self._thrust, self._impulse, left_kg = self._curve.state_at(t_rel)

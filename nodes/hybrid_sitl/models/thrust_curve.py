@@ -10,6 +10,7 @@ consumed in proportion to impulse delivered (the usual convention for RASP curve
 
 from __future__ import annotations
 
+import math
 from bisect import bisect_right
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -48,13 +49,17 @@ class ThrustCurve:
         require(len(self.time_s) >= 2, "time_s", self.time_s, "needs at least 2 points")
         require(len(self.thrust_n) == len(self.time_s), "thrust_n", self.thrust_n,
                 "needs one value per time")
+        require(bool(np.all(np.isfinite(self.time_s))), "time_s", self.time_s,
+                "must all be finite")
+        require(bool(np.all(np.isfinite(self.thrust_n))), "thrust_n", self.thrust_n,
+                "must all be finite")
         require(bool(np.all(np.diff(self.time_s) > 0)), "time_s", self.time_s,
                 "must increase strictly")
         require(self.time_s[0] >= 0.0, "time_s", self.time_s[0], "must start at >= 0")
         require(bool(np.all(np.asarray(self.thrust_n) >= 0)), "thrust_n", self.thrust_n,
                 "must all be >= 0")
-        require(self.propellant_mass_kg >= 0.0, "propellant_mass_kg", self.propellant_mass_kg,
-                "must be >= 0")
+        require(math.isfinite(self.propellant_mass_kg) and self.propellant_mass_kg >= 0.0,
+                "propellant_mass_kg", self.propellant_mass_kg, "must be finite and >= 0")
         t = [float(x) for x in self.time_s]
         f = [float(x) for x in self.thrust_n]
         if t[0] > 0.0:
@@ -125,6 +130,9 @@ def _pairs(lines: list[str], path: Path) -> tuple[list[float], list[float]]:
                 continue           # CSV header row
             raise ParameterError("thrust_curve.file", str(path),
                                  f"line {n + 1}: expected 'time thrust'") from None
+        if not (math.isfinite(t) and math.isfinite(f)):
+            raise ParameterError("thrust_curve.file", str(path),
+                                 f"line {n + 1}: time and thrust must be finite numbers")
         times.append(t)
         thrusts.append(f)
     return times, thrusts
@@ -147,7 +155,12 @@ def load(path: Path, propellant_mass_kg: float | None = None) -> ThrustCurve:
         header = lines[0].split()
         require(len(header) >= 7, "thrust_curve.file", str(path),
                 "RASP header needs 7 fields: name dia len delays prop_kg total_kg mfr")
-        mass = float(header[4])
+        try:
+            mass = float(header[4])
+        except ValueError:
+            raise ParameterError("thrust_curve.file", str(path),
+                                 "RASP header: propellant mass (5th field) must be a number"
+                                 ) from None
         if propellant_mass_kg is not None and propellant_mass_kg > 0.0:
             mass = propellant_mass_kg
         times, thrusts = _pairs(lines[1:], path)

@@ -152,10 +152,16 @@ def test_thrust_curve_mode(tmp_path):
     eng.write_text("T 75 500 0 1.5 3.0 X\n0.5 1000.0\n1.0 0.0\n")
     m = Motor(build(MotorParams, {"mode": "thrust_curve", "thrust_curve": {"file": str(eng)},
                                   "ignition": {"ignition_delay_s": 0.0}}))
-    states = static_fire(m, lambda t: 0.0, 2.0, 0.005)
+    states = static_fire(m, lambda t: 0.0, 6.0, 0.005)
     assert states[-1]["total_impulse_ns"] == pytest.approx(500.0, rel=1e-9)
     assert states[-1]["propellant_mass_kg"] == pytest.approx(0.0, abs=1e-9)
     assert max(s["thrust_n"] for s in states) == pytest.approx(1000.0, rel=0.02)
+    # burning while the curve runs (1 s from ignition), not after it; the igniter is spent
+    # after igniter_burn_time_s (5 s) even if it stays energised
+    lit = [s["header"]["stamp"] for s in states if s["burning"]]
+    assert lit and (lit[-1] - lit[0]) / 1e9 == pytest.approx(1.0, abs=0.006)
+    assert states[400]["igniter_burning"]     # 2 s: energised since 0.005 s
+    assert not states[-1]["igniter_burning"] and not states[-1]["burning"]
 
 
 def test_bad_parameters():

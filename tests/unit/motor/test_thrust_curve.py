@@ -54,6 +54,19 @@ def test_bad_files(tmp_path):
     back.write_text("0,0\n1,5\n0.5,3\n")
     with pytest.raises(ParameterError):
         tc.load(back, 1.0)
+    for row in ("1,inf", "nan,5", "1,-inf"):
+        infinite = tmp_path / "d.csv"
+        infinite.write_text(f"time_s,thrust_n\n0,0\n{row}\n2,0\n")
+        with pytest.raises(ParameterError, match="line 3: time and thrust must be finite"):
+            tc.load(infinite, 1.0)
+    header = tmp_path / "e.eng"
+    header.write_text("T 75 500 0 heavy 3.0 X\n0.5 1000.0\n1.0 0.0\n")
+    with pytest.raises(ParameterError, match="propellant mass"):
+        tc.load(header)
+    with pytest.raises(ParameterError, match="finite"):
+        tc.ThrustCurve((0.0, 1.0), (0.0, math.inf), 1.0)
+    with pytest.raises(ParameterError, match="finite"):
+        tc.ThrustCurve((0.0, 1.0), (0.0, 1.0), math.nan)
 
 
 # --- the precomputed curve against the straightforward numpy evaluation ----------------------
