@@ -49,3 +49,24 @@ def test_impossible_plant_refused(tmp_path: Path, capsys: pytest.CaptureFixture,
     assert code == 2, err
     assert len(err.splitlines()) == 1 and "Traceback" not in err
     assert err.startswith(f"hybrid-sitl: {path}: {param}"), err
+
+
+@pytest.mark.parametrize("row", ["1.0,inf", "nan,900"])
+def test_non_finite_thrust_curve_refused(tmp_path: Path, capsys: pytest.CaptureFixture,
+                                         row: str) -> None:
+    """A thrust curve with an infinite thrust or a NaN time: one line naming the curve's
+    parameter, its file and the line; exit 2."""
+    curve = tmp_path / "curve.csv"
+    curve.write_text(f"time_s,thrust_n\n0.0,0.0\n{row}\n2.0,0.0\n")
+    text = edit(STATIC, "    mode: chamber\n",
+                f"    mode: thrust_curve\n    thrust_curve:\n      file: {curve}\n"
+                "      propellant_mass_kg: 1.0\n")
+    path = tmp_path / "bad.yaml"
+    path.write_text(text)
+    code = main(["run", str(path), "--engine", "batch", "--no-record"])
+    err = capsys.readouterr().err.strip()
+    assert code == 2, err
+    assert len(err.splitlines()) == 1 and "Traceback" not in err
+    assert err.startswith(f"hybrid-sitl: {path}: "), err
+    assert "thrust_curve.file" in err and str(curve) in err
+    assert "line 3: time and thrust must be finite numbers" in err
