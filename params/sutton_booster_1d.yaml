@@ -29,7 +29,11 @@
 #   almost nothing evaporates into the growing ullage (at 293 K 29 t of the load would
 #   end up as vapour and the liquid phase would end 10 s early).
 # - The flight computer runs an automatic countdown (igniter at 3 s, valve 0.3 s later);
-#   the paper's t = 0 is our valve opening (reported times are shifted by it).
+#   the paper's t = 0 is our valve opening (reported times are shifted by it). Its filter
+#   assumes the plant's constant gravity; its IMU is a high-g one (+-200 g: the booster
+#   reaches 67 g at burnout, past a 16 g part's range). Its barometer saturates at
+#   1000 Pa (31 km, the default part's range); above, the filter coasts on the
+#   accelerometer alone.
 /**:
   ros__parameters:
     step_s: 0.02
@@ -79,6 +83,7 @@ vehicle:
       cd_power_on: [0.25, 0.25]
     imu:
       rate_hz: 100.0
+      accel_range_m_s2: 2000.0
     baro:
       rate_hz: 50.0
     gps:
@@ -142,3 +147,6 @@ flight_computer:
       chamber_pressure_limit_pa: 2.0e+7
       tank_pressure_limit_pa: 2.0e+7
       tilt_limit_rad: 3.0
+    estimator:
+      gravity_model: constant
+      gravity_m_s2: 9.807

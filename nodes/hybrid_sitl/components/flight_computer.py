@@ -7,7 +7,9 @@ Subscribes (all SPORADIC, any rate, several or no messages per step, ordered by 
 - ``/sensors/imu`` sensor_msgs/Imu: ``linear_acceleration`` specific force FLU [m/s^2]
   (+9.81 on x at rest on a vertical pad), ``angular_velocity`` FLU [rad/s].
 - ``/sensors/baro`` sensor_msgs/FluidPressure: static pressure [Pa], turned into altitude
-  with US76 (``models.estimator.pressure_altitude_m``) and zeroed on the pad.
+  with US76 (``models.estimator.pressure_altitude_m``) and zeroed on the pad; its
+  ``variance`` [Pa^2] (0: unknown) sets the sample's weight
+  (``models.estimator.baro_altitude_variance_m2``).
 - ``/sensors/gps`` sensor_msgs/NavSatFix: accepted, not used by the estimator (yet).
 - ``/sensors/tank_pressure``, ``/sensors/chamber_pressure`` FluidPressure [Pa].
 
@@ -160,6 +162,7 @@ class FlightComputer(Component):
         self._manual = p.countdown.manual
         self._static_fire = p.mission.kind == "static_fire"
         self._g = p.estimator.gravity_m_s2
+        self._g_constant = p.estimator.gravity_model == "constant"
         self.track = Phase.PAD
         self.aborted = False
         self.abort_reason = ""
@@ -195,7 +198,6 @@ class FlightComputer(Component):
         self._att = att.Attitude()
         self._filter = est.VerticalFilter.from_state(est.initial_state(p.estimator.kalman))
         self._kalman = p.estimator.kalman
-        self._baro_var_m2 = p.estimator.kalman.baro_noise_m ** 2
         self._kalman_descent = dataclasses.replace(
             p.estimator.kalman,
             accel_noise_density_m_s2_rthz=p.estimator.descent_accel_noise_density_m_s2_rthz)
@@ -297,6 +299,10 @@ class FlightComputer(Component):
         imu, baro = inputs.get(IMU), inputs.get(BARO)
         if imu or baro:
             self._process_motion(imu or (), baro or ())
+            if self.t_liftoff_s is not None:   # the highest estimate since lift-off
+                alt = self._filter.altitude_m
+                if alt > self.apogee_estimate_m:
+                    self.apogee_estimate_m = alt
         tank, chamber = inputs.get(TANK_PRESSURE), inputs.get(CHAMBER_PRESSURE)
         if tank or chamber:
             self._process_pressures(tank or (), chamber or ())
@@ -408,15 +414,22 @@ class FlightComputer(Component):
         self._predict_to(ts)
         self._axial_m_s2 = fx
         self._f_norm_m_s2 = math.sqrt(fx * fx + fy * fy + fz * fz)
+        g = self._g if self._g_constant else est.gravity_at_height_m_s2(
+            self._g, self._filter.altitude_m, self._pad_alt_m or 0.0)
         if self.t_apogee_s is None:
-            self._accel_up = att.up_component(self._att, fx, fy, fz) - self._g
+            self._accel_up = att.up_component(self._att, fx, fy, fz) - g
         else:
-            self._accel_up = self._f_norm_m_s2 - self._g
+            self._accel_up = self._f_norm_m_s2 - g
 
     def _on_baro(self, msg: Msg) -> None:
         """One sensor_msgs/FluidPressure sample: pad zero (calibration), filter update."""
         pressure_pa = float(msg["fluid_pressure"])
-        if pressure_pa <= 0.0 or not math.isfinite(pressure_pa):
+        var_pa2 = float(msg.get("variance", 0.0))
+        variance_m2 = est.baro_altitude_variance_m2(self._kalman, pressure_pa, var_pa2)
+        if variance_m2 is None:   # no usable altitude (too little air for this sensor) ...
+            if math.isfinite(pressure_pa) and self._pad_alt_m is not None \
+                    and not self._calibrating:
+                self._apply_baro_ceiling(ns_to_s(int(msg["header"]["stamp"])), var_pa2)
             return
         ts = ns_to_s(int(msg["header"]["stamp"]))
         alt = est.pressure_altitude_m(pressure_pa)
@@ -428,11 +441,21 @@ class FlightComputer(Component):
         if self._pad_alt_m is None:
             return
         self._predict_to(ts)
-        self._filter.update_altitude(alt - self._pad_alt_m, self._baro_var_m2)
-        if self.t_liftoff_s is not None:
-            self.apogee_estimate_m = max(self.apogee_estimate_m, self._filter.altitude_m)
+        self._filter.update_altitude(alt - self._pad_alt_m, variance_m2)
         if self.track in fp.UNDER_CANOPY:
             self._baro_slope.add(ts, alt - self._pad_alt_m)
+
+    def _apply_baro_ceiling(self, ts: float, pressure_variance_pa2: float) -> None:
+        """... but a vehicle whose barometer reads below its floor is above the floor's
+        altitude (``models.estimator.baro_ceiling``): an estimate below it is pulled up to
+        it (a one-sided update), so a long accelerometer-only coast cannot bring the
+        estimate down to the main-deployment height while the vehicle is still above the
+        barometer's range."""
+        ceiling_asl_m, variance_m2 = est.baro_ceiling(self._kalman, pressure_variance_pa2)
+        ceiling_m = ceiling_asl_m - self._pad_alt_m
+        self._predict_to(ts)
+        if self._filter.altitude_m < ceiling_m:
+            self._filter.update_altitude(ceiling_m, variance_m2)
 
     def _finish_calibration(self) -> None:
         """Freeze the pad zero, gyro bias and levelled attitude; restart the filter."""

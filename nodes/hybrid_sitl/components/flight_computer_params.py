@@ -117,11 +117,17 @@ class EstimatorParams:
     acceleration without trusting an attitude that chute opening and tumbling (gyro
     saturation) may have spoiled. ``descent_accel_noise_density_m_s2_rthz`` replaces the
     input noise density then, to cover the horizontal part of the drag.
+    ``gravity_m_s2`` is the gravity on the pad [m/s^2]. With ``gravity_model``
+    "inverse_square" the filter subtracts it falling with the square of the distance from
+    the Earth's centre at the estimated height (``models.estimator.gravity_at_height_m_s2``),
+    which an accelerometer-only coast above the barometer's range needs; "constant" keeps
+    it (for a plant flown with constant gravity, as the VT paper's booster).
     """
 
     kalman: est.KalmanParams = field(default_factory=est.KalmanParams)
     descent_accel_noise_density_m_s2_rthz: float = 1.0
     gravity_m_s2: float = est.G0_M_S2
+    gravity_model: Literal["inverse_square", "constant"] = "inverse_square"
 
     def __post_init__(self) -> None:
         require_positive("descent_accel_noise_density_m_s2_rthz",

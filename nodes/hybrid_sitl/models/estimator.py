@@ -24,8 +24,11 @@ Discretised exactly for an input held constant over dt (zero-order hold):
 ``F = [[1, dt, -dt^2/2], [0, 1, -dt], [0, 0, 1]]``, ``B = [dt^2/2, dt, 0]``. The process noise
 is the exact (Van Loan) integral of white input noise of density ``q_a`` on v' and white
 bias drift of density ``q_b`` on b', so the filter behaves the same whatever the IMU rate.
-Measurement: ``z = h + n`` with n ~ N(0, sigma_baro^2), ``z`` the pressure altitude above the
-pad (:func:`pressure_altitude_m` minus the pad reading).
+Measurement: ``z = h + n``, ``z`` the pressure altitude above the pad
+(:func:`pressure_altitude_m` minus the pad reading), ``n`` of the variance
+:func:`baro_altitude_variance_m2` gives: a floor plus the pressure noise through
+``dz/dp``, which grows as the air thins, so the barometer fades out with altitude and is
+dropped where its noise is no longer small against the pressure.
 
 The pressure-to-altitude relation is the US Standard Atmosphere 1976 inverted layer by layer
 (the relation a barometric altimeter uses); see :func:`pressure_altitude_m`.
@@ -44,17 +47,23 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hybrid_sitl.models.errors import require, require_positive
+from hybrid_sitl.models.errors import require, require_non_negative, require_positive
 
 __all__ = [
     "G0_M_S2",
     "KalmanParams",
     "KalmanState",
+    "EARTH_RADIUS_M",
     "ProcessNoiseTable",
     "VerticalFilter",
+    "baro_altitude_variance_m2",
+    "baro_ceiling",
+    "baro_floor_pa",
+    "gravity_at_height_m_s2",
     "initial_state",
     "predict",
     "pressure_altitude_m",
+    "pressure_altitude_slope_m_pa",
     "process_noise",
     "update_altitude",
 ]
@@ -68,6 +77,7 @@ _T0_K = 288.15
 _P0_PA = 101_325.0
 _R_J_KG_K = 8.31432 / 28.9644e-3
 _R0_M = 6_356_766.0
+EARTH_RADIUS_M = 6_371_008.8   # IUGG mean radius (the FC's own gravity model)
 
 
 def _layer_bases() -> tuple[tuple[float, ...], tuple[float, ...]]:
@@ -88,13 +98,12 @@ def _layer_bases() -> tuple[tuple[float, ...], tuple[float, ...]]:
 _T_BASE_K, _P_BASE_PA = _layer_bases()
 
 
-def pressure_altitude_m(pressure_pa: float) -> float:
-    """Geometric altitude above mean sea level at which US76 has ``pressure_pa``.
+def _layer_solution(pressure_pa: float) -> tuple[float, float]:
+    """Geopotential altitude [m] and temperature [K] at which US76 has ``pressure_pa``.
 
     In the layer whose base pressure ``p_b`` is the first not below ``pressure_pa`` (US76
     eq. 33a/33b solved for h):  gradient layer ``T = T_b (p / p_b)^(-a R / g0)``,
     ``h = h_b + (T - T_b) / a``; isothermal layer ``h = h_b - (R T_b / g0) ln(p / p_b)``.
-    The geopotential h becomes geometric ``z = r0 h / (r0 - h)`` (US76 eq. 18 inverted).
     Above 1013.25 hPa the first layer is continued downwards; below the top layer's base
     pressure the top layer (isothermal) is continued upwards.
     """
@@ -105,11 +114,90 @@ def pressure_altitude_m(pressure_pa: float) -> float:
         i += 1
     a, t_b, p_b = _LAPSE_K_M[i], _T_BASE_K[i], _P_BASE_PA[i]
     if a == 0.0:
-        h = _H_BASE_M[i] - _R_J_KG_K * t_b / G0_M_S2 * math.log(p / p_b)
-    else:
-        t = t_b * (p / p_b) ** (-a * _R_J_KG_K / G0_M_S2)
-        h = _H_BASE_M[i] + (t - t_b) / a
+        return _H_BASE_M[i] - _R_J_KG_K * t_b / G0_M_S2 * math.log(p / p_b), t_b
+    t = t_b * (p / p_b) ** (-a * _R_J_KG_K / G0_M_S2)
+    return _H_BASE_M[i] + (t - t_b) / a, t
+
+
+def pressure_altitude_m(pressure_pa: float) -> float:
+    """Geometric altitude above mean sea level at which US76 has ``pressure_pa``: the layer
+    solution (``_layer_solution``) made geometric, ``z = r0 h / (r0 - h)`` (US76 eq. 18
+    inverted)."""
+    h, _ = _layer_solution(pressure_pa)
     return _R0_M * h / (_R0_M - h)
+
+
+def pressure_altitude_slope_m_pa(pressure_pa: float) -> float:
+    """``dz/dp`` of :func:`pressure_altitude_m` [m/Pa] (negative): the hydrostatic
+    ``dh/dp = -R T / (g0 p)`` (US76 eq. 33a/33b differentiated, the same in every layer)
+    times ``dz/dh = (r0 / (r0 - h))^2`` (eq. 18). It turns a pressure noise into an
+    altitude noise: 0.083 m/Pa at sea level, 5.6 m/Pa at 30 km, 15 km/Pa at 86 km."""
+    h, t = _layer_solution(pressure_pa)
+    dz_dh = (_R0_M / (_R0_M - h)) ** 2
+    return -_R_J_KG_K * t / (G0_M_S2 * float(pressure_pa)) * dz_dh
+
+
+def _pressure_variance_pa2(params: KalmanParams, pressure_variance_pa2: float) -> float:
+    """A sample's pressure variance: its own, or the parameter's when 0 (unknown)."""
+    var_p = float(pressure_variance_pa2)
+    if not var_p > 0.0 or not math.isfinite(var_p):
+        return params.baro_pressure_noise_pa ** 2
+    return var_p
+
+
+def baro_floor_pa(params: KalmanParams, pressure_variance_pa2: float = 0.0) -> float:
+    """The lowest pressure [Pa] a sample may read and still give an altitude: the bottom
+    of the part's range or ``baro_min_signal_to_noise`` pressure sigmas, whichever is
+    higher (see :func:`baro_altitude_variance_m2`)."""
+    var_p = _pressure_variance_pa2(params, pressure_variance_pa2)
+    return max(params.baro_min_pressure_pa, params.baro_min_signal_to_noise * math.sqrt(var_p))
+
+
+def baro_altitude_variance_m2(params: KalmanParams, pressure_pa: float,
+                              pressure_variance_pa2: float = 0.0) -> float | None:
+    """Variance [m^2] of the altitude the filter reads from one pressure sample, or None
+    when the sample carries no usable altitude.
+
+    ``r = baro_noise_m^2 + sigma_p^2 (dz/dp)^2``: the altitude-domain floor (port errors,
+    turbulence) plus the sensor's pressure noise mapped through the pressure-altitude
+    slope, so the barometer's weight falls with the air density as it does in a real
+    altimeter. ``sigma_p^2`` is the message's ``variance`` (sensor_msgs/FluidPressure), or
+    ``baro_pressure_noise_pa^2`` when that is 0 (unknown). The linearised model holds only
+    while the noise is small against the pressure: at or below :func:`baro_floor_pa` (the
+    part's range, ``baro_min_pressure_pa``: a saturated reading; or
+    ``baro_min_signal_to_noise * sigma_p``) and for non-finite readings the sample gives no
+    altitude; high up the filter then runs on the accelerometer alone (a finite reading
+    there still says "above the floor's altitude": :func:`baro_ceiling`)."""
+    p = float(pressure_pa)
+    var_p = _pressure_variance_pa2(params, pressure_variance_pa2)
+    if not math.isfinite(p) or p <= baro_floor_pa(params, var_p):
+        return None
+    slope = pressure_altitude_slope_m_pa(p)
+    return params.baro_noise_m ** 2 + var_p * slope * slope
+
+
+def baro_ceiling(params: KalmanParams, pressure_variance_pa2: float = 0.0
+                 ) -> tuple[float, float]:
+    """(altitude ASL [m], variance [m^2]) of the barometer's ceiling: the pressure altitude
+    of :func:`baro_floor_pa` and the altitude variance a sample just above it has. A
+    reading at or below the floor puts the vehicle above that altitude, a one-sided
+    bound the flight computer applies (after a long accelerometer-only coast the
+    estimate may otherwise fall below it on the way down)."""
+    var_p = _pressure_variance_pa2(params, pressure_variance_pa2)
+    p = baro_floor_pa(params, var_p)
+    slope = pressure_altitude_slope_m_pa(p)
+    return pressure_altitude_m(p), params.baro_noise_m ** 2 + var_p * slope * slope
+
+
+def gravity_at_height_m_s2(pad_gravity_m_s2: float, height_m: float,
+                           pad_altitude_asl_m: float = 0.0) -> float:
+    """Inverse-square gravity at ``height_m`` above a pad where it is ``pad_gravity_m_s2``:
+    ``g = g_pad (r_pad / (r_pad + h))^2`` with ``r_pad`` the Earth's mean radius
+    (``EARTH_RADIUS_M``) plus the pad's altitude. 0.1 % less per 3.2 km; at 1000 km,
+    27 % less: an accelerometer-only coast needs it."""
+    r = EARTH_RADIUS_M + pad_altitude_asl_m
+    k = r / (r + max(height_m, -0.5 * r))
+    return pad_gravity_m_s2 * k * k
 
 
 @dataclass(frozen=True, slots=True)
@@ -119,22 +207,34 @@ class KalmanParams:
     ``accel_noise_density_m_s2_rthz``: white noise density of the vertical-acceleration input
     [m/s^2/sqrt(Hz)]; covers sensor noise plus unmodelled vibration and attitude error.
     ``bias_drift_density_m_s3_rthz``: random-walk density of the acceleration offset.
-    ``baro_noise_m``: standard deviation of one barometric altitude sample [m].
+    ``baro_noise_m``: standard deviation of one barometric altitude sample [m], the
+    altitude-domain floor (see :func:`baro_altitude_variance_m2`).
+    ``baro_pressure_noise_pa``: pressure noise std [Pa] assumed when a sample's ``variance``
+    is 0 (unknown).
+    ``baro_min_signal_to_noise``: a sample counts only if its pressure is at least this
+    many pressure-noise sigmas (the linearised altitude noise is meaningless below).
+    ``baro_min_pressure_pa``: the bottom of the barometer's range [Pa]; a reading at or
+    below it is a saturated part, not an altitude (default: a 10-1200 mbar part's).
     ``initial_*_sigma``: 1-sigma of the state at :func:`initial_state`.
     """
 
     accel_noise_density_m_s2_rthz: float = 0.3
     bias_drift_density_m_s3_rthz: float = 0.02
     baro_noise_m: float = 1.5
+    baro_pressure_noise_pa: float = 2.0
+    baro_min_signal_to_noise: float = 10.0
+    baro_min_pressure_pa: float = 1_000.0
     initial_altitude_sigma_m: float = 2.0
     initial_velocity_sigma_m_s: float = 0.1
     initial_bias_sigma_m_s2: float = 0.2
 
     def __post_init__(self) -> None:
         for name in ("accel_noise_density_m_s2_rthz", "bias_drift_density_m_s3_rthz",
-                     "baro_noise_m", "initial_altitude_sigma_m", "initial_velocity_sigma_m_s",
+                     "baro_noise_m", "baro_pressure_noise_pa", "baro_min_signal_to_noise",
+                     "initial_altitude_sigma_m", "initial_velocity_sigma_m_s",
                      "initial_bias_sigma_m_s2"):
             require_positive(name, getattr(self, name))
+        require_non_negative("baro_min_pressure_pa", self.baro_min_pressure_pa)
 
 
 Cov = tuple[float, float, float, float, float, float]

@@ -212,12 +212,18 @@ class Imu(_Scheduled):
 
 @dataclass(frozen=True, slots=True)
 class BaroParams:
-    """Barometer: rate, white-noise std, constant bias and first-order lag."""
+    """Barometer: rate, white-noise std, constant bias, first-order lag and range.
+
+    Readings are clipped to ``[min_pressure_pa, max_pressure_pa]``, the part's range (the
+    default is a 10-1200 mbar MEMS altimeter's, e.g. the MS5611: it saturates near 31 km).
+    """
 
     rate_hz: float = 50.0
     noise_std_pa: float = 2.0
     bias_pa: float = 0.0
     lag_s: float = 0.0
+    min_pressure_pa: float = 1_000.0
+    max_pressure_pa: float = 120_000.0
     frame_id: str = "base_link"
 
     def __post_init__(self) -> None:
@@ -225,6 +231,11 @@ class BaroParams:
         require_non_negative("noise_std_pa", self.noise_std_pa)
         require(math.isfinite(self.bias_pa), "bias_pa", self.bias_pa, "must be finite")
         require_non_negative("lag_s", self.lag_s)
+        require_non_negative("min_pressure_pa", self.min_pressure_pa)
+        require(math.isfinite(self.max_pressure_pa)
+                and self.max_pressure_pa > self.min_pressure_pa, "max_pressure_pa",
+                self.max_pressure_pa, f"must be finite and > min_pressure_pa "
+                f"({self.min_pressure_pa})")
 
 
 class Barometer(_Scheduled):
@@ -250,6 +261,7 @@ class Barometer(_Scheduled):
             self._filtered_pa += self._gain * (float(pressure_pa) - self._filtered_pa)
         value = self._filtered_pa + p.bias_pa + p.noise_std_pa * float(
             self._rng.standard_normal())
+        value = min(max(value, p.min_pressure_pa), p.max_pressure_pa)
         return {"header": header(stamp, p.frame_id), "fluid_pressure": value,
                 "variance": p.noise_std_pa ** 2}
 

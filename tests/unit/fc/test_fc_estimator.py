@@ -145,3 +145,67 @@ def test_vertical_filter_in_place_equals_the_functions() -> None:
     for p00 in (-1e-18, 0.0, math.nan):
         g = est.VerticalFilter(0.0, 0.0, 0.0, p00, 0.0, 0.0, 1.0, 0.0, 1.0)
         assert repr(g.altitude_sigma_m) == repr(g.state().altitude_sigma_m)
+
+
+@pytest.mark.parametrize("p_pa", [101_325.0, 54_048.0, 12_111.0, 1_197.0, 50.0, 0.3])
+def test_pressure_altitude_slope_is_the_derivative(p_pa: float) -> None:
+    """dz/dp against a central difference of pressure_altitude_m (same layer): 1e-6."""
+    h = 1e-5 * p_pa
+    numeric = (est.pressure_altitude_m(p_pa + h) - est.pressure_altitude_m(p_pa - h)) / (2 * h)
+    assert est.pressure_altitude_slope_m_pa(p_pa) == pytest.approx(numeric, rel=1e-6)
+
+
+def test_pressure_altitude_slope_is_hydrostatic_at_sea_level() -> None:
+    """dz/dp = -1 / (rho g0) at sea level (rho = 1.225 kg/m^3): -0.0832 m/Pa."""
+    assert est.pressure_altitude_slope_m_pa(101_325.0) == pytest.approx(
+        -1.0 / (1.225 * est.G0_M_S2), rel=1e-4)
+
+
+def test_baro_variance_grows_as_the_air_thins_and_ends() -> None:
+    kp = est.KalmanParams(baro_noise_m=1.5, baro_pressure_noise_pa=2.0,
+                          baro_min_signal_to_noise=10.0, baro_min_pressure_pa=0.0)
+    sea = est.baro_altitude_variance_m2(kp, 101_325.0, 4.0)
+    assert sea == pytest.approx(1.5 ** 2 + 4.0 * (1.0 / (1.225 * est.G0_M_S2)) ** 2, rel=1e-4)
+    # 30 km (1197 Pa): 2 Pa of noise is ~11 m of altitude
+    assert math.sqrt(est.baro_altitude_variance_m2(kp, 1_197.0, 4.0)) == pytest.approx(
+        math.hypot(1.5, 2.0 * est.pressure_altitude_slope_m_pa(1_197.0)), rel=1e-12)
+    assert 10.0 < math.sqrt(est.baro_altitude_variance_m2(kp, 1_197.0, 4.0)) < 13.0
+    # the message's variance wins over the parameter; 0 means unknown: the parameter
+    assert est.baro_altitude_variance_m2(kp, 1_197.0, 0.0) == est.baro_altitude_variance_m2(
+        kp, 1_197.0, 4.0)
+    assert est.baro_altitude_variance_m2(kp, 1_197.0, 100.0) > est.baro_altitude_variance_m2(
+        kp, 1_197.0, 4.0)
+    # at or below 10 sigma of noise (20 Pa), and for readings that are no pressure: none
+    assert est.baro_floor_pa(kp, 4.0) == 20.0
+    assert est.baro_altitude_variance_m2(kp, 20.01, 4.0) is not None
+    for p in (20.0, 0.0, -3.0, math.nan, math.inf):
+        assert est.baro_altitude_variance_m2(kp, p, 4.0) is None
+
+
+def test_gravity_falls_with_the_inverse_square() -> None:
+    r = est.EARTH_RADIUS_M
+    assert est.gravity_at_height_m_s2(9.8, 0.0, 1400.0) == 9.8
+    assert est.gravity_at_height_m_s2(9.8, r, 0.0) == pytest.approx(9.8 / 4.0, rel=1e-15)
+    # 0.1 % per ~3.2 km
+    assert est.gravity_at_height_m_s2(9.8, 3186.0) == pytest.approx(9.8 * 0.999, rel=1e-6)
+
+
+def test_baro_at_the_bottom_of_its_range_is_saturated() -> None:
+    """A 10-1200 mbar part reads 1000 Pa from ~31 km up: no altitude from it."""
+    kp = est.KalmanParams()
+    assert kp.baro_min_pressure_pa == 1_000.0
+    assert est.baro_altitude_variance_m2(kp, 1_000.0, 4.0) is None
+    assert est.baro_altitude_variance_m2(kp, 1_000.5, 4.0) is not None
+
+
+def test_baro_ceiling_is_the_floor_pressure_altitude() -> None:
+    """Default part: the ceiling is US76's 1000 Pa altitude (31.1 km) with the variance a
+    sample there has; a noisy part's ceiling is 10 sigma of its noise."""
+    kp = est.KalmanParams()
+    ceiling_m, var_m2 = est.baro_ceiling(kp, 4.0)
+    assert ceiling_m == est.pressure_altitude_m(1_000.0)
+    assert 31_000.0 < ceiling_m < 31_300.0
+    assert var_m2 == pytest.approx(1.5 ** 2 + 4.0 * est.pressure_altitude_slope_m_pa(
+        1_000.0) ** 2, rel=1e-12)
+    noisy_m, _ = est.baro_ceiling(kp, 200.0 ** 2)   # 200 Pa noise: floor 2000 Pa
+    assert noisy_m == est.pressure_altitude_m(2_000.0)

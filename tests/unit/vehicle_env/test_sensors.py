@@ -142,8 +142,8 @@ def test_barometer_lag_and_noise() -> None:
     """Lag 0.1 s, 100 Hz, no noise: a 1000 Pa step reads 1000 (1 - e^-1) = 632.12 Pa after
     0.1 s (exact discretisation). Noise 3 Pa: std within 3 % over 20 000 samples, mean
     within 4 sigma / sqrt(N); variance field 9."""
-    baro = Barometer(BaroParams(rate_hz=100.0, noise_std_pa=0.0, lag_s=0.1),
-                     np.random.default_rng(0))
+    baro = Barometer(BaroParams(rate_hz=100.0, noise_std_pa=0.0, lag_s=0.1,
+                                min_pressure_pa=0.0), np.random.default_rng(0))
     baro.sample(0, pressure_pa=0.0)
     readings = [baro.sample(k * 10_000_000, pressure_pa=1000.0)["fluid_pressure"]
                 for k in range(1, 11)]
@@ -155,6 +155,16 @@ def test_barometer_lag_and_noise() -> None:
     assert vals.std() == pytest.approx(3.0, rel=0.03)
     assert vals.mean() == pytest.approx(90_005.0, abs=4 * 3.0 / math.sqrt(2e4))
     assert msgs[0]["variance"] == 9.0
+
+
+def test_barometer_clips_to_its_range() -> None:
+    """The default part reads 10-1200 mbar: 31 km up it reads 1000 Pa, not 700."""
+    baro = Barometer(BaroParams(rate_hz=100.0, noise_std_pa=0.0), np.random.default_rng(0))
+    assert baro.sample(0, pressure_pa=700.0)["fluid_pressure"] == 1_000.0
+    assert baro.sample(10_000_000, pressure_pa=130_000.0)["fluid_pressure"] == 120_000.0
+    assert baro.sample(20_000_000, pressure_pa=90_000.0)["fluid_pressure"] == 90_000.0
+    with pytest.raises(ParameterError, match="max_pressure_pa"):
+        BaroParams(min_pressure_pa=2_000.0, max_pressure_pa=1_000.0)
 
 
 def test_gps_fix_and_noise() -> None:
