@@ -16,7 +16,8 @@ countdown on the pad (1.1 s of simulated time before ignition).
 Run: ``PYTHONPATH=nodes python bench/vs_rocketpy.py`` prints apogee, apogee time, maximum
 speed, rail-exit speed, both wall times and their ratio, then where our time goes (one more
 run with each component's step timed: flight computer, motor, vehicle, and the engine loop
-with its records and the summary). ``tests/validation/
+with its records and the summary), then the share of the physics and the engine's floor
+(``floor_times``). ``tests/validation/
 test_rocketpy_crosscheck.py`` imports this module for the same two flights.
 """
 
@@ -234,6 +235,72 @@ def component_times(step_s: float = 0.005, substep_s: float = 0.005) -> dict[str
     return spent
 
 
+def floor_times(step_s: float = 0.005, substep_s: float = 0.005) -> dict[str, float]:
+    """What the target is up against, from two more runs (best of three each):
+
+    - ``physics``: seconds spent in the vehicle's RK4 rate evaluations (every force and
+      moment model: atmosphere, aero tables, gravity, rail, rigid body) in one run;
+    - ``engine floor``: the batch engine, its records and the summary with each component's
+      recorded outputs replayed instead of computed (the cost of the message traffic
+      alone, without any component work).
+    """
+    from hybrid_sitl.components import vehicle
+    from hybrid_sitl.engine import batch
+
+    spent = [0.0]
+    rates = vehicle.Vehicle._rates_6dof
+
+    def timed_rates(self: Any) -> Any:
+        f = rates(self)
+
+        def timed(t: float, y: list[float]) -> Any:
+            t0 = time.perf_counter()
+            r = f(t, y)
+            spent[0] += time.perf_counter() - t0
+            return r
+        return timed
+
+    vehicle.Vehicle._rates_6dof = timed_rates
+    physics = math.inf
+    try:
+        for _ in range(3):
+            spent[0] = 0.0
+            run_ours(step_s, substep_s)
+            physics = min(physics, spent[0])
+    finally:
+        vehicle.Vehicle._rates_6dof = rates
+
+    recorded: dict[str, list[Any]] = {}
+    build = batch.build_components
+    replay = [False]
+
+    def replaying_build(*args: Any) -> list[Any]:
+        comps = build(*args)
+        for comp in comps:
+            if replay[0]:
+                outs = iter(recorded[comp.name])
+                comp.step = lambda t_ns, inputs, _outs=outs: next(_outs)
+            else:
+                log = recorded.setdefault(comp.name, [])
+
+                def step(t_ns: int, inputs: Any, _step: Any = comp.step, _log: Any = log
+                         ) -> Any:
+                    out = _step(t_ns, inputs)
+                    _log.append(out)
+                    return out
+                comp.step = step
+        return comps
+
+    batch.build_components = replaying_build
+    try:
+        run_ours(step_s, substep_s)
+        replay[0] = True
+        floor = min(run_ours(step_s, substep_s).wall_s for _ in range(3))
+    finally:
+        batch.build_components = build
+    return {"physics": physics, "engine floor": floor}
+
+
 def main() -> None:
     """Fly both and print the comparison and the wall times (best of three each)."""
     rp = min((run_rocketpy() for _ in range(3)), key=lambda r: r.wall_s)
@@ -252,6 +319,11 @@ def main() -> None:
     print("\nwhere our time goes (one instrumented run, bus and substep 5 ms):")
     for name, seconds in spent.items():
         print(f"  {name:26s}{seconds:8.3f} s {100 * seconds / total:5.1f} %")
+    floor = floor_times()
+    print(f"\nphysics (the vehicle's RK4 rate evaluations): {floor['physics']:.3f} s, "
+          f"{floor['physics'] / rp.wall_s:.2f} x RocketPy's whole flight")
+    print(f"engine floor (outputs replayed, no component work): {floor['engine floor']:.3f} s, "
+          f"{floor['engine floor'] / rp.wall_s:.2f} x RocketPy")
 
 
 if __name__ == "__main__":
