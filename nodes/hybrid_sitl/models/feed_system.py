@@ -5,7 +5,8 @@ command held constant, in RK4 substeps no longer than ``max_substep_s``. Per sub
 valve position is its exact time average over the substep (constant slew rate). For the
 ideal-gas tank the liquid-depletion instant is located inside the substep (linear in the
 liquid moles) and the rest of the substep runs in the vapour phase; the real-fluid tank
-changes phase by itself (``tank_real``).
+changes phase by itself (``tank_real``; after the first substep that ends without liquid,
+re-condensed N2O is mist that leaves with the vapour).
 
 Methods (``flow_methods``): ``tank`` (mdot from the injector and the tank pressure),
 ``constant_mass_flow`` / ``throttled_mass_flow`` (mdot prescribed while liquid remains, the
@@ -202,7 +203,9 @@ def _substep(p: FeedParams, props: _Props, s: TankState, t_burn: float, h: float
         return RegulatedTankState(0.0, s.n2o_out_kg + s.liquid_kg)
     if isinstance(new, tank_real.RealTankState):
         pr = props(new, t_burn + h)
-        hinted = tank_real.with_hint(new, pr.temperature_k)
+        hinted = tank_real.with_hint(new, pr.temperature_k, pr.liquid_mass_kg > 0.0)
+        if hinted.liquid_depleted != new.liquid_depleted:
+            pr = tank_real.properties(hinted, p.tank)   # any liquid left is now mist
         props.last = (hinted, t_burn + h, pr)
         return hinted
     return new

@@ -17,8 +17,14 @@ follows from the volume constraint m_l / rho_l + m_v / rho_v = V_T and U(T) = U:
   saturation table (``n2o_properties.SaturationTable``);
 - superheated vapour (liquid gone): CoolProp (T, rho) states, Newton on T.
 
-The liquid-vapour transition is therefore a property of the state, not an event, and N2O
-that re-condenses in the vapour phase shows up as liquid again.
+The liquid-vapour transition is therefore a property of the state, not an event. N2O is a
+wet fluid: the vapour expanding after the liquid is gone re-condenses a little at the dew
+point. Those grams are mist in the ullage, not a liquid column over the outlet: once the
+liquid has run out (``RealTankState.liquid_depleted``, set by the feed at the end of the
+substep where it does), :func:`properties` reports the vapour phase with the mist as
+``liquid_mass_kg``, and the outlet draws the ullage mixture (N2O at the tank's mean density,
+mist included, plus helium). Drawing the mist as liquid spiked the flow fourfold for single
+steps every 0.1 s of the SSRP vapour phase.
 """
 
 from __future__ import annotations
@@ -71,7 +77,8 @@ class RealTankRate:
 
 @dataclass(frozen=True, slots=True)
 class RealTankState:
-    """Conserved contents of the tank; ``temperature_hint_k`` only seeds the T solve."""
+    """Conserved contents of the tank; ``temperature_hint_k`` only seeds the T solve;
+    ``liquid_depleted``: the liquid has run out (any liquid since is re-condensed mist)."""
 
     n2o_kg: float
     helium_kg: float
@@ -79,6 +86,7 @@ class RealTankState:
     n2o_out_kg: float = 0.0
     helium_out_kg: float = 0.0
     temperature_hint_k: float = 293.15
+    liquid_depleted: bool = False
 
     def advanced(self, r: RealTankRate, dt_s: float) -> RealTankState:
         """``self + dt_s * r``."""
@@ -87,7 +95,7 @@ class RealTankState:
                              self.energy_j + dt_s * r.energy_w,
                              self.n2o_out_kg + dt_s * r.n2o_out_kg_s,
                              self.helium_out_kg + dt_s * r.helium_out_kg_s,
-                             self.temperature_hint_k)
+                             self.temperature_hint_k, self.liquid_depleted)
 
     def projected(self) -> RealTankState:
         """Identity."""
@@ -179,9 +187,11 @@ def initial_state(p: TankParams) -> RealTankState:
     t = p.temperature_k
     _check_fill(p, t)
     m_v, u, _ = _two_phase(p.n2o_mass_kg, p.helium_mass_kg, t, p)
-    if m_v > p.n2o_mass_kg:   # too little N2O for any liquid at this temperature
+    vapour_only = m_v > p.n2o_mass_kg   # too little N2O for any liquid at this temperature
+    if vapour_only:
         u = _superheated(p.n2o_mass_kg, p.helium_mass_kg, t, p)[0]
-    return RealTankState(p.n2o_mass_kg, p.helium_mass_kg, u, temperature_hint_k=t)
+    return RealTankState(p.n2o_mass_kg, p.helium_mass_kg, u, temperature_hint_k=t,
+                         liquid_depleted=vapour_only)
 
 
 def _solve_two_phase(m: float, m_he: float, u: float, p: TankParams, t_hi: float,
@@ -259,7 +269,7 @@ def properties(s: RealTankState, p: TankParams) -> TankProperties:
     gamma = cp_gas / cv_gas if cv_gas > 0.0 else 1.3
     return TankProperties(
         pressure_pa=p_n2o + p_he, temperature_k=t,
-        phase=Phase.LIQUID if m_l > 0.0 else Phase.VAPOUR,
+        phase=Phase.LIQUID if m_l > 0.0 and not s.liquid_depleted else Phase.VAPOUR,
         liquid_mass_kg=m_l, vapour_mass_kg=m_v, helium_mass_kg=m_he,
         liquid_density_kg_m3=float(row[RHO_L]), gas_density_kg_m3=(m_v + m_he) / v_g,
         gas_gamma=gamma,
@@ -290,6 +300,10 @@ def derivative(t_s: float, s: RealTankState, inputs: TankOutflow, p: TankParams,
                         mdot * (1.0 - w))
 
 
-def with_hint(s: RealTankState, t_k: float) -> RealTankState:
-    """The same state with a new temperature seed (after a step)."""
-    return replace(s, temperature_hint_k=t_k) if math.isfinite(t_k) else s
+def with_hint(s: RealTankState, t_k: float, liquid_left: bool = True) -> RealTankState:
+    """The same state with a new temperature seed (after a step), marked
+    ``liquid_depleted`` once a step ends with no liquid left (``liquid_left`` False)."""
+    depleted = s.liquid_depleted or not liquid_left
+    if not math.isfinite(t_k):
+        return replace(s, liquid_depleted=depleted) if depleted != s.liquid_depleted else s
+    return replace(s, temperature_hint_k=t_k, liquid_depleted=depleted)

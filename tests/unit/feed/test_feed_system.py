@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import pytest
 
 from hybrid_sitl.models import feed_system as fs
@@ -111,3 +113,31 @@ def test_two_phase_injector_models_run_to_depletion(model: str) -> None:
     tp = r.tank
     assert tp.liquid_mass_kg + tp.vapour_mass_kg + tp.n2o_expelled_kg == pytest.approx(
         1.2, rel=1e-6)
+
+
+def test_real_tank_vapour_phase_flow_is_smooth() -> None:
+    """After the liquid runs out, N2O vapour (a wet fluid) re-condenses grams at the dew
+    point. That mist leaves with the vapour: every vapour-phase step's flow within 1 % of
+    the mean of its neighbours (drawn as liquid, single steps took 3-4 times the gas flow),
+    the state marked ``liquid_depleted``, and mass still conserved to 1e-9. No wall and no
+    helium (as the SSRP case): nothing keeps the vapour superheated."""
+    p = replace(_params("real"), tank=TankParams(0.002, 1.2, 0.0, 290.0, 0.0))
+    s = fs.initial_state(p)
+    assert not s.tank.liquid_depleted
+    flows, vapour = [], []
+    for _ in range(6000):
+        s, r = fs.step(s, p, 0.005, 20e5, 1.0)
+        flows.append(r.n2o_mass_flow_kg_s)
+        vapour.append(r.phase is Phase.VAPOUR)
+        if r.phase is Phase.EMPTY:
+            break
+    first = vapour.index(True)
+    last = len(vapour) - 1 - vapour[::-1].index(True)
+    assert last - first > 100                      # a long vapour phase was flown
+    assert s.tank.liquid_depleted
+    worst = max(abs(flows[k] - 0.5 * (flows[k - 1] + flows[k + 1])) / flows[k]
+                for k in range(first + 3, last - 2))
+    assert worst < 0.01, worst
+    tp = r.tank
+    assert tp.liquid_mass_kg + tp.vapour_mass_kg + tp.n2o_expelled_kg == pytest.approx(
+        1.2, rel=1e-9)
