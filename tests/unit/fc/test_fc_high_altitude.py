@@ -1,7 +1,7 @@
 """The FC on a flight above the barometer's range (the Sutton booster's false APOGEE).
 
 Toy plant (constant gravity, no drag): 150 m/s^2 of specific force for 10 s at 3 deg tilt,
-then a ballistic coast to an analytic apogee of 107 km at 156.7 s. The toy baro is not
+then a ballistic coast to an analytic apogee of 107 km at 156.4 s. The toy baro is not
 clipped and its 2 Pa of noise swamps the pressure above about 60 km: with a constant
 altitude noise the filter followed those readings (US76's pressure altitude of noise
 around 0 Pa) and declared APOGEE 80 s early. Now samples below the part's range (1000 Pa,
