@@ -520,8 +520,9 @@ class Vehicle(Component):
                 nxt = rk4_step(self._rate, t, s, dt)
             on_rail = self.on_rail
             if self._transitions(t, dt, s, nxt):
-                s = self.state
-                self._sample_sensors(t0_ns + span_ns * (i + 1) // n, s)
+                # landed: the state is frozen, so the rest of the step's samples are taken
+                # now (at the step's end), not one step late
+                self._sample_sensors(t0_ns + span_ns, self.state)
                 break
             s = nxt
             self.state = s

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import math
 import warnings
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -410,3 +411,27 @@ def test_bus_rate_enters_only_through_the_held_inputs() -> None:
     e10 = np.linalg.norm(res[0.01] - ref)
     assert e20 / e10 == pytest.approx(17.5 / 7.5, rel=0.1)
     assert e10 < 3e-3 * np.linalg.norm(ref)
+
+
+def test_sensor_samples_are_published_in_their_own_step() -> None:
+    """Every IMU and baro sample published at step k is stamped in (t_{k-1}, t_k], also at
+    the step where the vehicle lands inside an early substep (4 substeps a step here): the
+    rest of that step's samples come from the frozen state, not one step late (a consumer
+    in the graph counts such a sample as late: seen at Phoenix-1A's touchdown)."""
+    p = vacuum("6dof", step_s=0.02, imu=ImuParams(rate_hz=200.0), baro=BaroParams(rate_hz=50.0))
+    p = replace(p, substep_s=0.005)
+    short = lambda t: (THRUST_N, 0.0) if t < 2.0 else (0.0, 0.0)  # noqa: E731
+    _, outs = fly(p, short, t_end_s=60.0, until_landed=False)
+    td = events(outs)["TOUCHDOWN"]["t_s"]
+    step_ns, sub_ns = s_to_ns(0.02), s_to_ns(0.005)
+    td_ns = s_to_ns(td)
+    assert td_ns % step_ns < step_ns - sub_ns    # landed before the step's last substep
+    assert td < 59.0
+    stamps = 0
+    for k, out in enumerate(outs):
+        for topic in (topics.IMU, topics.BARO):
+            for msg in out[topic]:
+                stamp = msg["header"]["stamp"]
+                assert (k - 1) * step_ns < stamp <= k * step_ns, (topic, k, stamp)
+                stamps += 1
+    assert stamps == 60 * 200 + 60 * 50 + 2    # every sample once, t = 0 included
