@@ -194,7 +194,7 @@ def gravity_at_height_m_s2(pad_gravity_m_s2: float, height_m: float,
     """Inverse-square gravity at ``height_m`` above a pad where it is ``pad_gravity_m_s2``:
     ``g = g_pad (r_pad / (r_pad + h))^2`` with ``r_pad`` the Earth's mean radius
     (``EARTH_RADIUS_M``) plus the pad's altitude. 0.1 % less per 3.2 km; at 1000 km,
-    27 % less: an accelerometer-only coast needs it."""
+    25 % less: an accelerometer-only coast needs it."""
     r = EARTH_RADIUS_M + pad_altitude_asl_m
     k = r / (r + max(height_m, -0.5 * r))
     return pad_gravity_m_s2 * k * k

@@ -46,5 +46,5 @@ def test_apogee_time_and_estimate_above_the_barometer(high) -> None:
 
 
 def test_inverse_square_gravity_is_the_default() -> None:
-    """A real FC's default: g falls with height (27 % less at 1000 km)."""
+    """A real FC's default: g falls with height (25 % less at 1000 km)."""
     assert Params().estimator.gravity_model == "inverse_square"
