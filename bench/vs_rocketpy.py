@@ -26,6 +26,8 @@ from __future__ import annotations
 import math
 import tempfile
 import time
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -206,32 +208,44 @@ def run_rocketpy(t_end_s: float | None = None, max_time_step_s: float = math.inf
                       float(flight.out_of_rail_velocity), wall)
 
 
+@contextmanager
+def _patched_steps(wrap: Callable[[Any], Callable[[int, Any], Any]]) -> Iterator[None]:
+    """Within the block, every batch run's components step through ``wrap(component)``
+    (given the component, returns its new ``step``)."""
+    from hybrid_sitl.engine import batch
+
+    build = batch.build_components
+
+    def patched_build(*args: Any) -> list[Any]:
+        comps = build(*args)
+        for comp in comps:
+            comp.step = wrap(comp)
+        return comps
+
+    batch.build_components = patched_build
+    try:
+        yield
+    finally:
+        batch.build_components = build
+
+
 def component_times(step_s: float = 0.005, substep_s: float = 0.005) -> dict[str, float]:
     """One more batch run with each component's ``step`` timed: seconds per component and
     ``run_batch`` in all (the rest is the engine loop, the records, building and the
     summary). The timers cost about 1 us per call, so this run is not the timed one."""
-    from hybrid_sitl.engine import batch
-
     spent: dict[str, float] = {}
-    build = batch.build_components
 
-    def timed_build(*args: Any) -> list[Any]:
-        comps = build(*args)
-        for comp in comps:
-            def step(t_ns: int, inputs: Any, _step: Any = comp.step, _name: str = comp.name
-                     ) -> Any:
-                t0 = time.perf_counter()
-                out = _step(t_ns, inputs)
-                spent[_name] = spent.get(_name, 0.0) + time.perf_counter() - t0
-                return out
-            comp.step = step
-        return comps
+    def timed(comp: Any) -> Callable[[int, Any], Any]:
+        def step(t_ns: int, inputs: Any, _step: Any = comp.step, _name: str = comp.name
+                 ) -> Any:
+            t0 = time.perf_counter()
+            out = _step(t_ns, inputs)
+            spent[_name] = spent.get(_name, 0.0) + time.perf_counter() - t0
+            return out
+        return step
 
-    batch.build_components = timed_build
-    try:
+    with _patched_steps(timed):
         spent["run_batch"] = run_ours(step_s, substep_s).wall_s
-    finally:
-        batch.build_components = build
     return spent
 
 
@@ -245,7 +259,6 @@ def floor_times(step_s: float = 0.005, substep_s: float = 0.005) -> dict[str, fl
       alone, without any component work).
     """
     from hybrid_sitl.components import vehicle
-    from hybrid_sitl.engine import batch
 
     spent = [0.0]
     rates = vehicle.Vehicle._rates_6dof
@@ -271,33 +284,24 @@ def floor_times(step_s: float = 0.005, substep_s: float = 0.005) -> dict[str, fl
         vehicle.Vehicle._rates_6dof = rates
 
     recorded: dict[str, list[Any]] = {}
-    build = batch.build_components
-    replay = [False]
 
-    def replaying_build(*args: Any) -> list[Any]:
-        comps = build(*args)
-        for comp in comps:
-            if replay[0]:
-                outs = iter(recorded[comp.name])
-                comp.step = lambda t_ns, inputs, _outs=outs: next(_outs)
-            else:
-                log = recorded.setdefault(comp.name, [])
+    def recording(comp: Any) -> Callable[[int, Any], Any]:
+        log = recorded.setdefault(comp.name, [])
 
-                def step(t_ns: int, inputs: Any, _step: Any = comp.step, _log: Any = log
-                         ) -> Any:
-                    out = _step(t_ns, inputs)
-                    _log.append(out)
-                    return out
-                comp.step = step
-        return comps
+        def step(t_ns: int, inputs: Any, _step: Any = comp.step) -> Any:
+            out = _step(t_ns, inputs)
+            log.append(out)
+            return out
+        return step
 
-    batch.build_components = replaying_build
-    try:
+    def replaying(comp: Any) -> Callable[[int, Any], Any]:
+        outs = iter(recorded[comp.name])
+        return lambda t_ns, inputs: next(outs)
+
+    with _patched_steps(recording):
         run_ours(step_s, substep_s)
-        replay[0] = True
+    with _patched_steps(replaying):
         floor = min(run_ours(step_s, substep_s).wall_s for _ in range(3))
-    finally:
-        batch.build_components = build
     return {"physics": physics, "engine floor": floor}
 
 

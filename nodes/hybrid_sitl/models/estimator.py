@@ -169,10 +169,16 @@ def baro_altitude_variance_m2(params: KalmanParams, pressure_pa: float,
     altitude; high up the filter then runs on the accelerometer alone (a finite reading
     there still says "above the floor's altitude": :func:`baro_ceiling`)."""
     p = float(pressure_pa)
-    var_p = _pressure_variance_pa2(params, pressure_variance_pa2)
-    if not math.isfinite(p) or p <= baro_floor_pa(params, var_p):
+    if not math.isfinite(p) or p <= baro_floor_pa(params, pressure_variance_pa2):
         return None
-    slope = pressure_altitude_slope_m_pa(p)
+    return _altitude_variance_m2(params, p, pressure_variance_pa2)
+
+
+def _altitude_variance_m2(params: KalmanParams, pressure_pa: float,
+                          pressure_variance_pa2: float) -> float:
+    """``baro_noise_m^2 + sigma_p^2 (dz/dp)^2`` at ``pressure_pa`` (see above)."""
+    slope = pressure_altitude_slope_m_pa(pressure_pa)
+    var_p = _pressure_variance_pa2(params, pressure_variance_pa2)
     return params.baro_noise_m ** 2 + var_p * slope * slope
 
 
@@ -183,10 +189,8 @@ def baro_ceiling(params: KalmanParams, pressure_variance_pa2: float = 0.0
     reading at or below the floor puts the vehicle above that altitude, a one-sided
     bound the flight computer applies (after a long accelerometer-only coast the
     estimate may otherwise fall below it on the way down)."""
-    var_p = _pressure_variance_pa2(params, pressure_variance_pa2)
-    p = baro_floor_pa(params, var_p)
-    slope = pressure_altitude_slope_m_pa(p)
-    return pressure_altitude_m(p), params.baro_noise_m ** 2 + var_p * slope * slope
+    p = baro_floor_pa(params, pressure_variance_pa2)
+    return pressure_altitude_m(p), _altitude_variance_m2(params, p, pressure_variance_pa2)
 
 
 def gravity_at_height_m_s2(pad_gravity_m_s2: float, height_m: float,

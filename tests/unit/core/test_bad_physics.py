@@ -18,6 +18,18 @@ def edit(text: str, old: str, new: str) -> str:
     return text.replace(old, new, 1)
 
 
+def refused(tmp_path: Path, capsys: pytest.CaptureFixture, text: str) -> tuple[Path, str]:
+    """Run ``text`` as a scenario file in the batch engine: it must stop with exit 2 and one
+    line on stderr, no traceback. Returns (the file, that line)."""
+    path = tmp_path / "bad.yaml"
+    path.write_text(text)
+    code = main(["run", str(path), "--engine", "batch", "--no-record"])
+    err = capsys.readouterr().err.strip()
+    assert code == 2, err
+    assert len(err.splitlines()) == 1 and "Traceback" not in err
+    return path, err
+
+
 CASES = [
     # overfilled tank: 40 kg of N2O at 298 K does not fit in 43 L (liquid alone 53 L)
     ("n2o_mass_kg: 20.8", "n2o_mass_kg: 40.0\n      # no fill pressure", "oxidiser_feed.tank"),
@@ -42,12 +54,7 @@ def test_impossible_plant_refused(tmp_path: Path, capsys: pytest.CaptureFixture,
         param = "oxidiser_feed.tank.temperature_k"
     if "# no fill pressure" in text:   # the temperature is then the one given (298 K)
         text = edit(text, "fill_pressure_pa: 6.5e+6", "fill_pressure_pa: 0.0")
-    path = tmp_path / "bad.yaml"
-    path.write_text(text)
-    code = main(["run", str(path), "--engine", "batch", "--no-record"])
-    err = capsys.readouterr().err.strip()
-    assert code == 2, err
-    assert len(err.splitlines()) == 1 and "Traceback" not in err
+    path, err = refused(tmp_path, capsys, text)
     assert err.startswith(f"hybrid-sitl: {path}: {param}"), err
 
 
@@ -61,12 +68,7 @@ def test_non_finite_thrust_curve_refused(tmp_path: Path, capsys: pytest.CaptureF
     text = edit(STATIC, "    mode: chamber\n",
                 f"    mode: thrust_curve\n    thrust_curve:\n      file: {curve}\n"
                 "      propellant_mass_kg: 1.0\n")
-    path = tmp_path / "bad.yaml"
-    path.write_text(text)
-    code = main(["run", str(path), "--engine", "batch", "--no-record"])
-    err = capsys.readouterr().err.strip()
-    assert code == 2, err
-    assert len(err.splitlines()) == 1 and "Traceback" not in err
+    path, err = refused(tmp_path, capsys, text)
     assert err.startswith(f"hybrid-sitl: {path}: "), err
     assert "thrust_curve.file" in err and str(curve) in err
     assert "line 3: time and thrust must be finite numbers" in err
