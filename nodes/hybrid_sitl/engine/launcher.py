@@ -24,12 +24,11 @@ from pathlib import Path
 
 import yaml
 
+from hybrid_sitl import exit_codes
 from hybrid_sitl.engine.graph_plan import CLOCK_NODE, RECORDER, plan
 
 PROFILE = Path(__file__).resolve().parents[1] / "data" / "fastdds_loopback.xml"
 GRACE_S = 5.0
-EXIT_STALL = 3
-EXIT_NODE_DIED = 1
 
 
 @dataclass
@@ -235,7 +234,8 @@ class Launcher:
             if self.interrupted is not None:
                 name = signal.Signals(self.interrupted).name
                 self._print(f"[launcher] {name}: stopping every node")
-                return GraphOutcome(128 + self.interrupted, f"interrupted by {name}",
+                return GraphOutcome(exit_codes.interrupted(self.interrupted),
+                                    f"interrupted by {name}",
                                     wall_time_s=time.monotonic() - wall0)
             clock = self.procs[CLOCK_NODE].poll()
             if clock is not None:
@@ -246,7 +246,9 @@ class Launcher:
                 if code is not None and name != CLOCK_NODE:
                     self._print(f"[launcher] node {name} exited with code {code}: "
                                 "stopping the run")
-                    return GraphOutcome(EXIT_NODE_DIED if code != 2 else 2,
+                    failed = exit_codes.BAD_INPUT if code == exit_codes.BAD_INPUT \
+                        else exit_codes.RUN_FAILED
+                    return GraphOutcome(failed,
                                         f"node {name} exited with code {code}",
                                         wall_time_s=time.monotonic() - wall0)
 
@@ -258,8 +260,8 @@ class Launcher:
                                 steps=int(end["step"]) + 1,
                                 sim_time_s=float(end["sim_time_s"]),
                                 wall_time_s=float(end["wall_time_s"]))
-        reason = {EXIT_STALL: "stall", 4: "participants never came up", 2: "bad parameter"}
-        return GraphOutcome(code if code else 1, reason.get(code, f"sim_clock exit {code}"),
+        return GraphOutcome(code if code else exit_codes.RUN_FAILED,
+                            exit_codes.REASONS.get(code, f"sim_clock exit {code}"),
                             wall_time_s=time.monotonic() - wall0)
 
 

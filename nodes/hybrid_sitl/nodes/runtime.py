@@ -13,10 +13,10 @@ from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 
+from hybrid_sitl import exit_codes
 from hybrid_sitl.models.errors import ParameterError
 from hybrid_sitl.params import unflatten
 
-EXIT_BAD_INPUT = 2
 # Parameters rclpy declares on every node; not ours to validate.
 ROS_BUILTIN = ("use_sim_time", "start_type_description_service")
 
@@ -67,7 +67,7 @@ def run(make_node: Callable[[], Node], spin: Callable[[Node, SingleThreadedExecu
     except ParameterError as exc:
         name = node.get_name() if node is not None else _node_name_from_argv()
         print(f"{name}: bad parameter {exc}", file=sys.stderr)
-        code = EXIT_BAD_INPUT
+        code = exit_codes.BAD_INPUT
     except (KeyboardInterrupt, ExternalShutdownException):
         code = getattr(node, "exit_code", 0) if node is not None else 0
     finally:

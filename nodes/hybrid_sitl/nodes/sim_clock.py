@@ -25,7 +25,7 @@ from typing import Any
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 
-from hybrid_sitl import topics
+from hybrid_sitl import exit_codes, topics
 from hybrid_sitl.engine.conductor import Conductor, RunParams, SimClockParams
 from hybrid_sitl.nodes import qos
 from hybrid_sitl.nodes.convert import message_class
@@ -33,9 +33,6 @@ from hybrid_sitl.nodes.lockstep import READY_STEP, adopt_time_source, load_graph
 from hybrid_sitl.nodes.runtime import node_parameters, run
 from hybrid_sitl.params import build
 from hybrid_sitl.timebase import NS_PER_S, ns_to_s
-
-EXIT_STALL = 3
-EXIT_STARTUP = 4
 
 
 class SimClock(Node):
@@ -115,7 +112,7 @@ def spin(node: SimClock, executor: SingleThreadedExecutor) -> None:
         if time.monotonic() > deadline:
             absent = sorted(node.announcing - node.ready) or sorted(node.participants)
             log.error(f"participants never came up: {', '.join(absent)}")
-            node.exit_code = EXIT_STARTUP
+            node.exit_code = exit_codes.STARTUP
             return
     if node.participants - node.announcing:
         settle = time.monotonic() + 0.5   # let user nodes finish matching their endpoints
@@ -136,7 +133,7 @@ def spin(node: SimClock, executor: SingleThreadedExecutor) -> None:
                 log.error(f"stall: no StepDone for step {step} (t = {t_s:.3f} s) "
                           f"within {node.params.stall_timeout_s:g} s from: "
                           f"{', '.join(node.missing(step))}")
-                node.exit_code = EXIT_STALL
+                node.exit_code = exit_codes.STALL
                 return
             continue
         node.done.pop(step, None)

@@ -1,21 +1,9 @@
-"""The ``hybrid-sitl`` command (``./hybrid-sitl`` at the repo root).
-
-    hybrid-sitl run SCENARIO [--engine graph|batch] [--seed N] [--t-end S] [--rtf X]
-                    [--record PATH | --no-record] [--storage mcap|sqlite3]
-                    [--summary-json FILE] [--without NODE]... [--participant NAME]...
-    hybrid-sitl validate [CASE ...]
-    hybrid-sitl launch-file SCENARIO [--out FILE]     (for ros2 launch on a full install)
-    hybrid-sitl bag info|verify|recover PATH
-
-Exit codes: 0 success, 1 run failure (a node died), 2 bad input, 3 stall,
-130/143 interrupted by SIGINT/SIGTERM.
-"""
+"""``hybrid-sitl run``: fly a scenario in the ROS graph (default) or the batch engine."""
 
 from __future__ import annotations
 
 import argparse
 import json
-import os
 import shutil
 import sys
 import tempfile
@@ -23,15 +11,12 @@ import time
 from pathlib import Path
 from typing import Any
 
+from hybrid_sitl.cli.common import default_bag, print_summary
 from hybrid_sitl.params import ScenarioError
 
-EXIT_BAD_INPUT = 2
-REPO = Path(__file__).resolve().parents[2]
 
-
-def _parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="hybrid-sitl", description=__doc__.split("\n\n")[0])
-    sub = p.add_subparsers(dest="command", required=True)
+def register(sub: Any) -> None:
+    """Add the ``run`` parser."""
     r = sub.add_parser("run", help="run a scenario (ROS graph by default)")
     r.add_argument("scenario", type=Path)
     r.add_argument("--engine", choices=("graph", "batch"), default="graph")
@@ -53,26 +38,7 @@ def _parser() -> argparse.ArgumentParser:
                         "/fc/launch (graph engine)")
     r.add_argument("--no-report", action="store_true", help="skip the plot")
     r.add_argument("--quiet", action="store_true", help="no node log lines")
-    v = sub.add_parser("validate", help="run the papers' validation cases and print the table")
-    v.add_argument("cases", nargs="*")
-    v.add_argument("--out", type=Path, default=REPO / "reports" / "validation")
-    lf = sub.add_parser("launch-file", help="write the scenario as a ROS 2 YAML launch file")
-    lf.add_argument("scenario", type=Path)
-    lf.add_argument("--out", type=Path, help="default: SCENARIO.launch.yaml")
-    lf.add_argument("--bag", type=Path, help="bag the recorder creates (default bags/...)")
-    b = sub.add_parser("bag", help="bag tools")
-    b.add_argument("action", choices=("info", "verify", "recover"))
-    b.add_argument("path", type=Path)
-    return p
-
-
-def _default_bag(scenario: Path) -> Path:
-    stamp = time.strftime("%Y%m%d-%H%M%S")
-    base = REPO / "bags" / f"{scenario.stem}_{stamp}"
-    path, i = base, 1
-    while path.exists():
-        path, i = Path(f"{base}_{i}"), i + 1
-    return path
+    r.set_defaults(func=cmd_run)
 
 
 def cmd_run(args: argparse.Namespace) -> int:
@@ -99,7 +65,7 @@ def cmd_run(args: argparse.Namespace) -> int:
         tmp_dir = Path(tempfile.mkdtemp(prefix="hybrid_sitl_bag_"))
         bag = tmp_dir / "bag"
     else:
-        bag = args.record if args.record is not None else _default_bag(args.scenario)
+        bag = args.record if args.record is not None else default_bag(args.scenario)
     try:
         if args.engine == "batch":
             summary = _run_batch(scen, args, bag)
@@ -111,7 +77,7 @@ def cmd_run(args: argparse.Namespace) -> int:
                 summary["bag"] = str(bag)
             if not args.no_report and not args.no_record:
                 summary["report"] = str(_report(bag, summary))
-            _print_summary(summary)
+            print_summary(summary)
             if args.summary_json is not None:
                 args.summary_json.parent.mkdir(parents=True, exist_ok=True)
                 args.summary_json.write_text(json.dumps(summary, indent=2) + "\n")
@@ -185,89 +151,3 @@ def _report(bag: Path, summary: dict[str, Any]) -> Path:
     out = bag / "report.png" if bag.is_dir() else bag.with_suffix(".png")
     run_plot(list(read_bag(bag)), summary, out)
     return out
-
-
-def _fmt(value: Any) -> str:
-    if isinstance(value, float):
-        return f"{value:.6g}"
-    return str(value)
-
-
-def _print_summary(summary: dict[str, Any]) -> None:
-    skip = {"events", "parachute_deployments"}
-    width = max(len(k) for k in summary)
-    print("\n== summary " + "=" * 50)
-    for key, value in summary.items():
-        if key not in skip:
-            print(f"  {key:<{width}}  {_fmt(value)}")
-    if summary.get("events"):
-        print("  events:")
-        for ev in summary["events"]:
-            alt = ev.get("altitude_m") or 0.0
-            print(f"    {ev['time_s']:9.3f} s  {ev['name']:<18} {alt:9.1f} m")
-    for key in ("bag", "report"):
-        if key in summary:
-            print(f"{key}: {summary[key]}")
-
-
-def cmd_bag(args: argparse.Namespace) -> int:
-    """``hybrid-sitl bag info|verify|recover``."""
-    from hybrid_sitl import io
-
-    if not args.path.exists():
-        raise ScenarioError(f"{args.path}: no such bag")
-    try:
-        if args.action == "info":
-            print(io.format_info(io.bag_info(args.path)))
-            return 0
-        if args.action == "verify":
-            report = io.verify(args.path)
-            print(report)
-            return 0 if report.ok else 1
-        print(io.format_recover_report(io.recover(args.path)))
-        return 0
-    except io.BagError as exc:
-        raise ScenarioError(str(exc)) from None
-
-
-def cmd_launch_file(args: argparse.Namespace) -> int:
-    """``hybrid-sitl launch-file``."""
-    from hybrid_sitl import scenario as scenario_mod
-    from hybrid_sitl.engine.launch_file import write_launch_file
-
-    scen = scenario_mod.load(args.scenario)
-    out = args.out or args.scenario.with_suffix(".launch.yaml")
-    bag = args.bag or _default_bag(args.scenario)
-    print(write_launch_file(scen.path, scen.data, scen.nodes, out, bag))
-    return 0
-
-
-def cmd_validate(args: argparse.Namespace) -> int:
-    """``hybrid-sitl validate``."""
-    from hybrid_sitl.validation import run_validation
-
-    return run_validation(args.cases, args.out)
-
-
-def main(argv: list[str] | None = None) -> int:
-    """Entry point: parse, dispatch, turn bad input into one line and exit code 2."""
-    args = _parser().parse_args(argv)
-    os.environ.setdefault("MPLBACKEND", "Agg")
-    try:
-        if args.command == "run":
-            return cmd_run(args)
-        if args.command == "bag":
-            return cmd_bag(args)
-        if args.command == "launch-file":
-            return cmd_launch_file(args)
-        return cmd_validate(args)
-    except ScenarioError as exc:
-        print(f"hybrid-sitl: {exc}", file=sys.stderr)
-        return EXIT_BAD_INPUT
-    except KeyboardInterrupt:
-        print("hybrid-sitl: interrupted", file=sys.stderr)
-        return 130
-
-
-if __name__ == "__main__":
-    sys.exit(main())

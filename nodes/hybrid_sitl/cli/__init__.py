@@ -1,0 +1,50 @@
+"""The ``hybrid-sitl`` command (``./hybrid-sitl`` at the repository root).
+
+    hybrid-sitl run SCENARIO [options]          fly a scenario (ROS graph or batch engine)
+    hybrid-sitl validate [CASE ...]             the papers' cases against their tables
+    hybrid-sitl launch-file SCENARIO            the run as a ROS 2 YAML launch file
+    hybrid-sitl bag info|verify|recover PATH    bag tools
+
+Each command lives in its own module of this package and registers its parser in
+:data:`COMMANDS`. Exit codes: :mod:`hybrid_sitl.exit_codes`.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+from collections.abc import Callable
+from importlib import import_module
+
+from hybrid_sitl import exit_codes
+from hybrid_sitl.params import ScenarioError
+
+# Modules of this package with ``register(subparsers)``; each sets ``func`` on its parser.
+COMMANDS = ("run", "validate", "launch_file", "bag")
+
+
+def parser() -> argparse.ArgumentParser:
+    """The whole command line."""
+    p = argparse.ArgumentParser(prog="hybrid-sitl",
+                                description="Software-in-the-loop simulator for hybrid "
+                                            "rockets on ROS 2.")
+    sub = p.add_subparsers(dest="command", required=True)
+    for name in COMMANDS:
+        import_module(f"{__name__}.{name}").register(sub)
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point: parse, dispatch, turn bad input into one line and exit code 2."""
+    args = parser().parse_args(argv)
+    os.environ.setdefault("MPLBACKEND", "Agg")
+    func: Callable[[argparse.Namespace], int] = args.func
+    try:
+        return func(args)
+    except ScenarioError as exc:
+        print(f"hybrid-sitl: {exc}", file=sys.stderr)
+        return exit_codes.BAD_INPUT
+    except KeyboardInterrupt:
+        print("hybrid-sitl: interrupted", file=sys.stderr)
+        return exit_codes.SIGINT

@@ -1,0 +1,7 @@
+"""``python -m hybrid_sitl.cli``."""
+
+import sys
+
+from hybrid_sitl.cli import main
+
+sys.exit(main())

@@ -1,0 +1,44 @@
+"""Helpers shared by the commands: where runs land, how a summary prints."""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+from typing import Any
+
+REPO = Path(__file__).resolve().parents[3]
+
+
+def default_bag(scenario: Path) -> Path:
+    """``bags/<scenario>_<date>-<time>`` (with a suffix if that exists)."""
+    stamp = time.strftime("%Y%m%d-%H%M%S")
+    base = REPO / "bags" / f"{scenario.stem}_{stamp}"
+    path, i = base, 1
+    while path.exists():
+        path, i = Path(f"{base}_{i}"), i + 1
+    return path
+
+
+def fmt(value: Any) -> str:
+    """A summary value as printed."""
+    if isinstance(value, float):
+        return f"{value:.6g}"
+    return str(value)
+
+
+def print_summary(summary: dict[str, Any]) -> None:
+    """The summary table, the events and where the bag and report went."""
+    skip = {"events", "parachute_deployments"}
+    width = max(len(k) for k in summary)
+    print("\n== summary " + "=" * 50)
+    for key, value in summary.items():
+        if key not in skip:
+            print(f"  {key:<{width}}  {fmt(value)}")
+    if summary.get("events"):
+        print("  events:")
+        for ev in summary["events"]:
+            alt = ev.get("altitude_m") or 0.0
+            print(f"    {ev['time_s']:9.3f} s  {ev['name']:<18} {alt:9.1f} m")
+    for key in ("bag", "report"):
+        if key in summary:
+            print(f"{key}: {summary[key]}")
