@@ -59,11 +59,13 @@ def tagged_processes(tag: str) -> list[tuple[int, str]]:
 
 
 def wait_for_node(tag: str, node: str, timeout_s: float = 30.0) -> int:
-    """PID of the run's process started as ``__node:=node``."""
+    """PID of the run's process started as ``__node:=node`` (an isolated node), or of the
+    container process for ``node="container"``."""
     deadline = time.monotonic() + timeout_s
+    marker = "hybrid_sitl.nodes.container " if node == "container" else f"__node:={node} "
     while time.monotonic() < deadline:
         for pid, cmd in tagged_processes(tag):
-            if f"__node:={node} " in cmd + " ":
+            if marker in cmd + " ":
                 return pid
         time.sleep(0.1)
     raise AssertionError(f"no process for node {node}")

@@ -38,14 +38,17 @@ def test_services_and_interlocks(tmp_path: Path, graph_env: dict,
     scenario = tmp_path / "manual.yaml"
     scenario.write_text(text)
     summary = tmp_path / "summary.json"
-    proc = cli_popen(["run", str(scenario), "--manual", "--no-record", "--no-report", "--quiet",
-                      "--summary-json", str(summary)], graph_env)
+    # --manual paces the run at the wall clock; 10x keeps the test short, and the backstop
+    # leaves the operator (this test) 20 s of wall time before the countdown must be done.
+    proc = cli_popen(["run", str(scenario), "--manual", "--rtf", "10", "--t-end", "200",
+                      "--no-record", "--no-report", "--quiet", "--summary-json", str(summary)],
+                     graph_env)
     for key in ("ROS_DOMAIN_ID", "FASTRTPS_DEFAULT_PROFILES_FILE"):
         monkeypatch.setenv(key, graph_env[key])
     ctx = rclpy.Context()
     rclpy.init(context=ctx, domain_id=int(graph_env["ROS_DOMAIN_ID"]))
     try:
-        wait_for_node(graph_env["HYBRID_SITL_TEST_TAG"], "flight_computer")
+        wait_for_node(graph_env["HYBRID_SITL_TEST_TAG"], "container")
         node = rclpy.create_node("test_operator", context=ctx)
         executor = SingleThreadedExecutor(context=ctx)
         executor.add_node(node)

@@ -34,10 +34,16 @@ def graph_run(tmp_path: Path, env: dict[str, str], name: str, *extra: str) -> li
     return list(read_bag(bag))
 
 
-def test_graph_repeatable_and_equal_to_batch(tmp_path: Path, graph_env: dict) -> None:
-    """Two graph runs and one batch run of the same seed record identical messages."""
-    first = graph_run(tmp_path, graph_env, "a")
-    second = graph_run(tmp_path, graph_env, "b")
+LAYOUTS = {"container": [], "mixed": ["--isolate", "toy_fc"], "isolated": ["--isolate", "all"]}
+
+
+@pytest.mark.parametrize("layout", LAYOUTS)
+def test_graph_repeatable_and_equal_to_batch(tmp_path: Path, graph_env: dict,
+                                             layout: str) -> None:
+    """Two graph runs and one batch run of the same seed record identical messages, with our
+    nodes in the container, one isolated over DDS, or all isolated."""
+    first = graph_run(tmp_path, graph_env, "a", *LAYOUTS[layout])
+    second = graph_run(tmp_path, graph_env, "b", *LAYOUTS[layout])
     batch = run_batch(load_yaml(TOY)).records
     for topic in DATA_TOPICS:
         assert by_topic(first, topic) == by_topic(second, topic), topic
@@ -57,12 +63,14 @@ def test_seed_changes_result(tmp_path: Path, graph_env: dict) -> None:
         other[-1][1]["pose"]["pose"]["position"]["z"]
 
 
+@pytest.mark.parametrize("layout", ["container", "isolated"])
 @pytest.mark.parametrize("storage", ["mcap", "sqlite3"])
-def test_bag_one_message_per_step(tmp_path: Path, graph_env: dict, storage: str) -> None:
+def test_bag_one_message_per_step(tmp_path: Path, graph_env: dict, storage: str,
+                                  layout: str) -> None:
     """Per-step topics hold exactly one message per step, stamped on sim time; CRCs valid."""
     bag = tmp_path / "bag"
-    res = cli(["run", str(TOY), "--record", str(bag), "--no-report", "--storage", storage],
-              graph_env)
+    res = cli(["run", str(TOY), "--record", str(bag), "--no-report", "--storage", storage,
+               *LAYOUTS[layout]], graph_env)
     assert res.returncode == 0, res.stderr
     records = list(read_bag(bag))
     clock = [t for t, _ in by_topic(records, topics.CLOCK_TOPIC)]

@@ -96,3 +96,27 @@ class ToyFc(Component):
             out[topics.FC_EVENTS] = [{"header": header(t_ns), "name": "LANDED",
                                       "detail": f"acc={self.acc:.6f}"}]
         return out
+
+
+@dataclass(frozen=True, slots=True)
+class ToyRaiseParams:
+    step_s: float = 0.005
+    raise_at_step: int = 10
+
+
+class ToyRaise(Component):
+    """Raises in its step ``raise_at_step`` (a failing component, for the crash tests)."""
+
+    name = "toy_raise"
+    subscribes = ()
+    publishes = ()
+    Params = ToyRaiseParams
+
+    def reset(self) -> None:
+        self.k = 0
+
+    def step(self, t_ns: int, inputs: Inputs) -> Outputs:
+        if self.k == self.params.raise_at_step:
+            raise RuntimeError(f"toy failure at step {self.k}")
+        self.k += 1
+        return {}

@@ -35,7 +35,12 @@ def register(sub: Any) -> None:
                    help="a user node that joins the lockstep")
     r.add_argument("--manual", action="store_true",
                    help="no automatic countdown: the flight computer waits for /fc/arm and "
-                        "/fc/launch (graph engine)")
+                        "/fc/launch (graph engine; paced at the wall clock unless --rtf)")
+    r.add_argument("--isolate", action="append", default=[], metavar="NODE",
+                   help="run NODE in its own process (repeatable; 'all': every node and the "
+                        "recorder), instead of the one container process (graph engine)")
+    r.add_argument("--strict-lockstep", action="store_true",
+                   help="a late message from a participant halts the run (exit 3)")
     r.add_argument("--no-report", action="store_true", help="skip the plot")
     r.add_argument("--quiet", action="store_true", help="no node log lines")
     r.set_defaults(func=cmd_run)
@@ -58,6 +63,15 @@ def cmd_run(args: argparse.Namespace) -> int:
                             "use --engine graph")
     if args.manual and "flight_computer" not in scen.nodes:
         raise ScenarioError(f"{args.scenario}: --manual needs our flight_computer in the run")
+    if args.engine == "batch" and (args.isolate or args.strict_lockstep):
+        raise ScenarioError("--isolate/--strict-lockstep: the batch engine runs in one process "
+                            "without DDS; use --engine graph")
+    from hybrid_sitl.engine.graph_plan import ALL, RECORDER
+
+    for name in args.isolate:
+        if name not in (*scen.nodes, ALL, RECORDER):
+            raise ScenarioError(f"--isolate {name}: the run has no such node (it runs: "
+                                f"{', '.join((*scen.nodes, RECORDER))}, or 'all')")
     if args.record is not None and args.record.exists():
         raise ScenarioError(f"--record {args.record}: already exists; choose a new path")
     tmp_dir = None
@@ -103,29 +117,43 @@ def _run_batch(scen: Any, args: argparse.Namespace, bag: Path) -> dict[str, Any]
 
 
 def _run_graph(scen: Any, args: argparse.Namespace, bag: Path) -> tuple[dict | None, int]:
+    from hybrid_sitl.engine.graph_plan import RECORDER, isolated_set
     from hybrid_sitl.engine.launcher import GraphRun, Launcher
     from hybrid_sitl.io.bags import read_bag
     from hybrid_sitl.summary import summarize
 
+    isolate = (*scen.clock.isolate, *args.isolate)
+    rtf = args.rtf if args.rtf is not None or not args.manual else 1.0   # a person operates
+    # An isolated recorder is the summary's only source: it always writes a bag (a temporary
+    # one with --no-record); the container's recorder keeps the run in memory for it.
+    record = not args.no_record or RECORDER in isolated_set(scen.nodes, isolate, True)
+    summary_file = Path(tempfile.mkdtemp(prefix="hybrid_sitl_summary_")) / "summary.json"
     run = GraphRun(scenario_path=scen.path, scenario=scen.data, nodes=scen.nodes, bag_path=bag,
-                   storage=args.storage, seed=args.seed, t_end_s=args.t_end, rtf=args.rtf,
-                   participants=tuple(args.participant), manual=args.manual)
+                   storage=args.storage, seed=args.seed, t_end_s=args.t_end, rtf=rtf,
+                   participants=tuple(args.participant), manual=args.manual,
+                   isolate=isolate, strict_lockstep=args.strict_lockstep, record=record,
+                   summary_path=summary_file, scenario_name=scen.name)
     # --quiet hides the nodes' INFO lines, never their warnings and errors.
     log = (lambda line: None if "] [INFO]" in line or line.endswith("] [INFO]")
            else print(line, flush=True)) if args.quiet else None
-    outcome = Launcher(run, log=log).execute()
-    if outcome.exit_code != 0:
-        print(f"hybrid-sitl: run failed: {outcome.reason}", file=sys.stderr)
-        if bag.exists():
-            print(f"hybrid-sitl: data recorded up to the failure is in {bag}", file=sys.stderr)
-        return None, outcome.exit_code
-    records = list(read_bag(bag))
-    summary = summarize(records, scenario=scen.name, engine="graph", seed=scen.run.seed,
-                        sim_time_s=outcome.sim_time_s, wall_time_s=outcome.wall_time_s,
-                        steps=outcome.steps,
-                        real_time_factor=outcome.sim_time_s / max(outcome.wall_time_s, 1e-9),
-                        end_reason=outcome.reason)
-    return summary, 0
+    try:
+        outcome = Launcher(run, log=log).execute()
+        if outcome.exit_code != 0:
+            print(f"hybrid-sitl: run failed: {outcome.reason}", file=sys.stderr)
+            if bag.exists() and not args.no_record:
+                print(f"hybrid-sitl: data recorded up to the failure is in {bag}",
+                      file=sys.stderr)
+            return None, outcome.exit_code
+        if summary_file.exists():   # the container's, from the records it kept
+            return json.loads(summary_file.read_text()), 0
+        records = list(read_bag(bag))
+        real_time = outcome.sim_time_s / max(outcome.wall_time_s, 1e-9)
+        return summarize(records, scenario=scen.name, engine="graph", seed=scen.run.seed,
+                         sim_time_s=outcome.sim_time_s, wall_time_s=outcome.wall_time_s,
+                         steps=outcome.steps, real_time_factor=real_time,
+                         end_reason=outcome.reason, late_messages=outcome.late_messages), 0
+    finally:
+        shutil.rmtree(summary_file.parent, ignore_errors=True)
 
 
 def _progress_printer() -> Any:

@@ -58,6 +58,9 @@ class Component(ABC):
     #: ``hybrid_sitl.messages.canonical`` makes of it (all fields, Python scalars, lists):
     #: the batch engine then records and delivers it as it is instead of copying it.
     canonical_outputs: ClassVar[bool] = False
+    #: std_srvs/Trigger services the node offers: service name -> the name of a method
+    #: ``method(t_ns) -> (success, message)`` called with the current step's time.
+    services: ClassVar[dict[str, str]] = {}
 
     def __init__(self, params: Any, seed: int = 0) -> None:
         self.params = params

@@ -152,6 +152,8 @@ class FlightComputer(Component):
     publishes = (VALVE_CMD, IGNITER_CMD, RECOVERY_CMD, FC_EVENTS, FC_STATE)
     Params = Params
     canonical_outputs: ClassVar[bool] = True
+    services: ClassVar[dict[str, str]] = {f"/fc/{n}": n for n in ("arm", "disarm", "launch",
+                                                                 "abort")}
 
     # ---------------------------------------------------------------- lifecycle
     def reset(self) -> None:

@@ -1,11 +1,14 @@
-"""The graph launcher: every node in its own OS process, logs prefixed, clean teardown.
+"""The graph launcher: the container process and any isolated node, logs, clean teardown.
 
-``launch(options)`` validates the scenario first (nothing starts on bad input), writes the
-graph file (``graph_plan.plan``), starts ``sim_clock``, the recorder and the scenario's
-nodes with ``--ros-args --params-file SCENARIO``, prefixes each line they print with the
-node name, shows progress on a terminal and, on the end of the run, Ctrl-C, SIGTERM or the
-death of any node, stops every process it started (SIGINT, then SIGKILL after a grace
-period), recorder first so the bag is finalised.
+The scenario was validated before (nothing starts on bad input). The launcher writes the
+graph file (``graph_plan.plan``: who talks to whom, which nodes run in the container and
+which are isolated) and the run's overrides, starts every isolated node (and the recorder,
+when isolated) in its own process and then the container (``nodes/container.py``: the
+conductor ``sim_clock``, the hosted nodes and the recorder), all with ``--ros-args
+--params-file SCENARIO --params-file OVERRIDES``. It shows each process's log lines with
+the node's name, the progress on a terminal, and on the end of the run, Ctrl-C, SIGTERM or
+the death of any process stops every process it started (SIGINT, then SIGKILL after a grace
+period), recorder last so the bag is finalised.
 """
 
 from __future__ import annotations
@@ -25,7 +28,7 @@ from pathlib import Path
 import yaml
 
 from hybrid_sitl import exit_codes
-from hybrid_sitl.engine.graph_plan import CLOCK_NODE, RECORDER, plan
+from hybrid_sitl.engine.graph_plan import CLOCK_NODE, CONTAINER, RECORDER, plan
 
 PROFILE = Path(__file__).resolve().parents[1] / "data" / "fastdds_loopback.xml"
 GRACE_S = 5.0
@@ -45,6 +48,11 @@ class GraphRun:
     rtf: float | None = None
     participants: tuple[str, ...] = ()
     manual: bool = False     # flight computer waits for its services instead of a countdown
+    isolate: tuple[str, ...] = ()   # nodes in processes of their own ("all": every node)
+    strict_lockstep: bool = False   # a late message halts the run (exit 3)
+    record: bool = True             # False: the recorder keeps the run in memory only
+    summary_path: Path | None = None   # where the container writes the run's summary
+    scenario_name: str = ""
     extra_args: dict[str, list[str]] = field(default_factory=dict)
 
 
@@ -57,10 +65,12 @@ class GraphOutcome:
     steps: int = 0
     sim_time_s: float = 0.0
     wall_time_s: float = 0.0
+    late_messages: dict[str, dict[str, int]] = field(default_factory=dict)
 
 
-def ros_environment() -> dict[str, str]:
-    """The environment every node gets: loopback DDS profile, Fast DDS, unbuffered output."""
+def ros_environment(container: bool = False) -> dict[str, str]:
+    """The environment every node gets: loopback DDS profile, Fast DDS, unbuffered output;
+    the container's log lines carry the node name (it holds several nodes)."""
     env = dict(os.environ)
     env.setdefault("FASTRTPS_DEFAULT_PROFILES_FILE", str(PROFILE))
     env.setdefault("RMW_IMPLEMENTATION", "rmw_fastrtps_cpp")
@@ -69,7 +79,8 @@ def ros_environment() -> dict[str, str]:
     here = str(Path(__file__).resolve().parents[2])
     env["PYTHONPATH"] = os.pathsep.join([here, *[p for p in env.get("PYTHONPATH", "").split(
         os.pathsep) if p and p != here]])
-    env.setdefault("RCUTILS_CONSOLE_OUTPUT_FORMAT", "[{severity}] {message}")
+    env.setdefault("RCUTILS_CONSOLE_OUTPUT_FORMAT",
+                   "[{name}] [{severity}] {message}" if container else "[{severity}] {message}")
     env.setdefault("RCUTILS_COLORIZED_OUTPUT", "0")
     return env
 
@@ -84,20 +95,23 @@ class Launcher:
         self.threads: dict[str, threading.Thread] = {}
         self.interrupted: int | None = None
         self.end_line = ""
+        self.late_line = ""
         self.tty = sys.stdout.isatty()
         self._lock = threading.Lock()
         self._status = ""
 
     # -- processes ----------------------------------------------------------------------------
     def command(self, name: str, module: str, overrides: Path) -> list[str]:
-        """The command line of one node: the scenario, then the run's overrides file.
+        """The command line of one process: the scenario, then the run's overrides file.
 
         Overrides go in a second parameter file, not ``-p``: a ``-p`` value does not beat a
-        node-specific value of the same name in the scenario file, a later file does.
+        node-specific value of the same name in the scenario file, a later file does. The
+        container holds several nodes, so it gets no ``__node`` remapping.
         """
-        cmd = [sys.executable, "-m", f"hybrid_sitl.nodes.{module}", "--ros-args",
-               "-r", f"__node:={name}", "--params-file", str(self.run.scenario_path),
-               "--params-file", str(overrides)]
+        cmd = [sys.executable, "-m", f"hybrid_sitl.nodes.{module}", "--ros-args"]
+        if name != CONTAINER:
+            cmd += ["-r", f"__node:={name}"]
+        cmd += ["--params-file", str(self.run.scenario_path), "--params-file", str(overrides)]
         return cmd + self.run.extra_args.get(name, [])
 
     def overrides(self, graph_file: Path) -> dict:
@@ -106,7 +120,11 @@ class Launcher:
         every: dict = {"use_sim_time": True, "lockstep_graph": str(graph_file)}
         if run.seed is not None:
             every["seed"] = int(run.seed)
-        clock: dict = {}
+        clock: dict = {"scenario_name": run.scenario_name}
+        if run.summary_path is not None:
+            clock["summary_path"] = str(run.summary_path)
+        if run.strict_lockstep:
+            clock["strict_lockstep"] = True
         if run.t_end_s is not None:
             clock["t_end_s"] = float(run.t_end_s)
         if run.rtf is not None:
@@ -114,10 +132,9 @@ class Launcher:
         if run.participants:
             clock["participants"] = list(run.participants)
         out = {"/**": {"ros__parameters": every},
-               RECORDER: {"ros__parameters": {"bag_path": str(run.bag_path),
-                                              "storage": run.storage}}}
-        if clock:
-            out[CLOCK_NODE] = {"ros__parameters": clock}
+               RECORDER: {"ros__parameters": {"bag_path": str(run.bag_path) if run.record
+                                              else "", "storage": run.storage}},
+               CLOCK_NODE: {"ros__parameters": clock}}
         if run.manual:
             out["flight_computer"] = {"ros__parameters": {"countdown": {"manual": True}}}
         if run.seed is not None:   # beat a node-specific seed in the scenario too
@@ -127,9 +144,10 @@ class Launcher:
         return out
 
     def start(self, name: str, cmd: list[str]) -> None:
-        """Start one node in its own session (our signals reach it only through us)."""
+        """Start one process in its own session (our signals reach it only through us)."""
         proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                                stdin=subprocess.DEVNULL, env=ros_environment(),
+                                stdin=subprocess.DEVNULL,
+                                env=ros_environment(container=name == CONTAINER),
                                 start_new_session=True, text=True, bufsize=1)
         self.procs[name] = proc
         thread = threading.Thread(target=self._pump, args=(name, proc), daemon=True)
@@ -140,12 +158,19 @@ class Launcher:
         assert proc.stdout is not None
         for line in proc.stdout:
             line = line.rstrip("\n")
-            if name == CLOCK_NODE and line.startswith("PROGRESS "):
-                self._progress(line)
-                continue
-            if name == CLOCK_NODE and line.startswith("END "):
-                self.end_line = line
-                continue
+            if name == CONTAINER:
+                if line.startswith("PROGRESS "):
+                    self._progress(line)
+                    continue
+                if line.startswith("END "):
+                    self.end_line = line
+                    continue
+                if line.startswith("LATE "):
+                    self.late_line = line
+                    continue
+                if line.startswith("["):   # already "[node] [SEVERITY] message"
+                    self._print(line)
+                    continue
             self._print(f"[{name}] {line}")
 
     def _progress(self, line: str) -> None:
@@ -188,9 +213,10 @@ class Launcher:
                 self.procs[n].wait()
 
     def stop_all(self) -> None:
-        """Recorder first (it finalises the bag), then everything else."""
-        others = [n for n in self.procs if n != RECORDER]
-        self.stop([n for n in others if n != CLOCK_NODE] + [CLOCK_NODE])
+        """Isolated nodes, the container, then an isolated recorder (which finalises its bag
+        once the others are gone)."""
+        others = [n for n in self.procs if n not in (RECORDER, CONTAINER)]
+        self.stop(others + [CONTAINER])
         self.stop([RECORDER])
         for thread in self.threads.values():
             thread.join(timeout=1.0)
@@ -218,17 +244,16 @@ class Launcher:
 
     def _execute(self, wall0: float) -> GraphOutcome:
         run = self.run
-        graph = plan(run.scenario, run.nodes)
+        graph = plan(run.scenario, run.nodes, isolate=run.isolate)
         tmp = Path(tempfile.mkdtemp(prefix="hybrid_sitl_run_"))
         graph_file = tmp / "graph.json"
         graph_file.write_text(json.dumps(graph, indent=1))
         overrides = tmp / "overrides.yaml"
         overrides.write_text(yaml.safe_dump(self.overrides(graph_file), sort_keys=False))
-        self.start(RECORDER, self.command(RECORDER, "bag_recorder", overrides))
-        for name in run.nodes:
+        for name in graph["isolated"]:
             module = name if name in _NODE_MODULES else "component_node"
             self.start(name, self.command(name, module, overrides))
-        self.start(CLOCK_NODE, self.command(CLOCK_NODE, "sim_clock", overrides))
+        self.start(CONTAINER, self.command(CONTAINER, "container", overrides))
         while True:
             time.sleep(0.05)
             if self.interrupted is not None:
@@ -237,13 +262,13 @@ class Launcher:
                 return GraphOutcome(exit_codes.interrupted(self.interrupted),
                                     f"interrupted by {name}",
                                     wall_time_s=time.monotonic() - wall0)
-            clock = self.procs[CLOCK_NODE].poll()
+            clock = self.procs[CONTAINER].poll()
             if clock is not None:
-                self.threads[CLOCK_NODE].join(timeout=2.0)   # its END line
+                self.threads[CONTAINER].join(timeout=2.0)   # its END line
                 return self._outcome(clock, wall0)
             for name, proc in self.procs.items():
                 code = proc.poll()
-                if code is not None and name != CLOCK_NODE:
+                if code is not None and name != CONTAINER:
                     self._print(f"[launcher] node {name} exited with code {code}: "
                                 "stopping the run")
                     failed = exit_codes.BAD_INPUT if code == exit_codes.BAD_INPUT \
@@ -255,11 +280,12 @@ class Launcher:
     def _outcome(self, code: int, wall0: float) -> GraphOutcome:
         head, _, reason = self.end_line.partition(" reason=")
         end = dict(kv.split("=", 1) for kv in head.split()[1:]) if self.end_line else {}
+        late = json.loads(self.late_line[len("LATE "):]) if self.late_line else {}
         if code == 0 and end:
             return GraphOutcome(0, reason or "end",
                                 steps=int(end["step"]) + 1,
                                 sim_time_s=float(end["sim_time_s"]),
-                                wall_time_s=float(end["wall_time_s"]))
+                                wall_time_s=float(end["wall_time_s"]), late_messages=late)
         return GraphOutcome(code if code else exit_codes.RUN_FAILED,
                             exit_codes.REASONS.get(code, f"sim_clock exit {code}"),
                             wall_time_s=time.monotonic() - wall0)
@@ -267,4 +293,4 @@ class Launcher:
 
 # Node names that have a node module of their own; any other runs through component_node.
 _NODE_MODULES = frozenset({"oxidiser_feed", "motor", "vehicle", "flight_computer",
-                           "acs_controller"})
+                           "acs_controller", RECORDER})

@@ -12,11 +12,9 @@ from typing import Any, ClassVar
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 
-from hybrid_sitl.components.registry import component_class
-from hybrid_sitl.engine.conductor import RunParams
+from hybrid_sitl.nodes.hosted import build_component, serve_triggers
 from hybrid_sitl.nodes.lockstep import Lockstep, load_graph
-from hybrid_sitl.nodes.runtime import node_parameters
-from hybrid_sitl.params import build
+from hybrid_sitl.nodes.runtime import node_parameters, raise_if_stopped
 
 
 class ComponentNode(Node):
@@ -27,15 +25,13 @@ class ComponentNode(Node):
     def __init__(self) -> None:
         super().__init__(self.component_name,
                          automatically_declare_parameters_from_overrides=True)
-        mapping = node_parameters(self)
-        graph = load_graph(mapping.pop("lockstep_graph", ""))
-        run = build(RunParams, {k: mapping[k] for k in ("step_s", "seed") if k in mapping})
-        cls = component_class(self.get_name(), mapping.pop("component_class", None))
-        mapping["step_s"] = run.step_s
-        mapping.pop("seed", None)
-        self.component = cls(build(cls.Params, mapping), seed=run.seed)
+        graph = load_graph(node_parameters(self).get("lockstep_graph", ""))
+        self.component, run = build_component(self)
+        cls = type(self.component)
         self.lockstep = Lockstep(self, subscribes=cls.subscribes, publishes=cls.publishes,
                                  step_fn=self.step, step_ns=run.step_ns, graph=graph)
+        serve_triggers(self, self.component,
+                       lambda: max(self.lockstep.last_step, 0) * self.lockstep.step_ns)
         self.exit_code = 0
 
     def step(self, step: int, t_ns: int, inputs: dict[str, list[dict[str, Any]]]
@@ -49,6 +45,7 @@ def spin_lockstep(node: Node, executor: SingleThreadedExecutor) -> None:
     lockstep: Lockstep = node.lockstep
     while True:
         executor.spin_once(timeout_sec=0.05)
+        raise_if_stopped()
         while lockstep.poll():
             pass
 

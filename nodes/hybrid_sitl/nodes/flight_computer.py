@@ -21,37 +21,15 @@ limit [rad]), ``recovery.*`` (main altitude [m] above the pad, default 457.2 = 1
 
 from __future__ import annotations
 
-from collections.abc import Callable
-from typing import Any
-
-from std_srvs.srv import Trigger
-
 from hybrid_sitl.nodes.component_node import ComponentNode, spin_lockstep
 from hybrid_sitl.nodes.runtime import run
 
-SERVICES = ("arm", "disarm", "launch", "abort")
-
 
 class FlightComputerNode(ComponentNode):
-    """The flight computer behind the lockstep protocol, with its four services."""
+    """The flight computer behind the lockstep protocol, with its four services
+    (``FlightComputer.services``)."""
 
     component_name = "flight_computer"
-
-    def __init__(self) -> None:
-        super().__init__()
-        for name in SERVICES:
-            self.create_service(Trigger, f"/fc/{name}", self._handler(name))
-
-    def _handler(self, name: str) -> Callable[[Any, Any], Any]:
-        method = getattr(self.component, name)
-
-        def serve(request: Any, response: Any) -> Any:
-            step = max(self.lockstep.last_step, 0)
-            response.success, response.message = method(step * self.lockstep.step_ns)
-            self.get_logger().info(f"/fc/{name}: {response.message}")
-            return response
-
-        return serve
 
 
 def main() -> None:

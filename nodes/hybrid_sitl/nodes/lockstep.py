@@ -64,6 +64,16 @@ def adopt_time_source(node: Node) -> Callable[[Any], None]:
     return source.clock_callback
 
 
+def wait_acked(pub: Any, timeout_s: float = ACK_TIMEOUT_S) -> bool:
+    """``pub.wait_for_all_acked`` in short slices, so a signal is handled within 50 ms (a
+    reader that died holds the wait until DDS unmatches it)."""
+    deadline = time.monotonic() + timeout_s
+    while not pub.wait_for_all_acked(Duration(seconds=0.05)):
+        if time.monotonic() > deadline:
+            return False
+    return True
+
+
 def load_graph(path: str) -> dict[str, Any]:
     """The run's graph file written by the launcher ({} when run by hand)."""
     return json.loads(Path(path).read_text()) if path else {}
@@ -177,30 +187,34 @@ class Lockstep:
                     self._on_input(topic, taken[0])
 
     def publish(self, step: int, outputs: dict[str, list[dict[str, Any]]]) -> None:
-        """Publish a step's outputs, fence the sporadic ones, then StepDone."""
+        """Publish a step's outputs, fence the sporadic ones, then StepDone (counting them,
+        in ``publishes`` order, as the batch engine's StepDone records do)."""
         fence = []
-        for topic, msgs in outputs.items():
+        counted = []
+        for topic, pub in self.pubs.items():
+            msgs = outputs.get(topic)
             if not msgs:
                 continue
-            pub = self.pubs[topic]
             typename = topics.topic(topic).type
             for msg in msgs:
                 pub.publish(to_ros(typename, msg))
+            counted.append((topic, len(msgs)))
             if topics.topic(topic).kind == topics.SPORADIC:
                 fence.append(pub)
         for pub in fence:
-            if pub.get_subscription_count() and not pub.wait_for_all_acked(
-                    Duration(seconds=ACK_TIMEOUT_S)):
+            if pub.get_subscription_count() and not wait_acked(pub):
                 self.node.get_logger().warning(f"{pub.topic_name}: readers did not acknowledge")
-        self.send_done(step)
+        self.send_done(step, counted)
 
-    def send_done(self, step: int) -> None:
-        """Publish StepDone for ``step``."""
+    def send_done(self, step: int, counted: list[tuple[str, int]] = ()) -> None:
+        """Publish StepDone for ``step`` with the (topic, count) of its messages."""
         done = self._step_done_cls()
         done.header.stamp.sec, done.header.stamp.nanosec = divmod(
             (0 if step == READY_STEP else step * self.step_ns), 1_000_000_000)
         done.node = self.name
         done.step = step
+        done.topics = [t for t, _ in counted]
+        done.counts = [n for _, n in counted]
         self.done_pub.publish(done)
 
     # -- start-up -----------------------------------------------------------------------------

@@ -42,24 +42,51 @@ def _node_name_from_argv() -> str:
     return "node"
 
 
+_stop: list[int] = []   # the signals received (SIGINT, SIGTERM)
+
+
+def install_stop_handlers() -> None:
+    """SIGINT and SIGTERM only note the request; the node's loop stops at its next safe point
+    (:func:`raise_if_stopped`), never in the middle of writing a message to a bag."""
+    def note(signum: int, frame: Any) -> None:
+        _stop.append(signum)
+
+    signal.signal(signal.SIGTERM, note)
+    signal.signal(signal.SIGINT, note)
+
+
+def stop_requested() -> bool:
+    """True once SIGINT or SIGTERM arrived."""
+    return bool(_stop)
+
+
+def raise_if_stopped() -> None:
+    """A safe point of a loop: KeyboardInterrupt if SIGINT or SIGTERM arrived."""
+    if _stop:
+        raise KeyboardInterrupt
+
+
+def ignore_signals() -> None:
+    """From here on (shutdown) a second Ctrl-C must not cut the finalisation."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_IGN)
+
+
 def run(make_node: Callable[[], Node], spin: Callable[[Node, SingleThreadedExecutor], None]
         ) -> None:
     """Create the node, spin it with ``spin`` and shut down cleanly (exit 2 on bad input).
 
-    SIGINT and SIGTERM both raise KeyboardInterrupt in the main thread and leave the ROS
-    context alive, so a node's ``close()`` can still talk to DDS (the recorder drains the
-    last step and finalises its bag there).
+    SIGINT and SIGTERM stop ``spin`` at its next safe point (:func:`raise_if_stopped`) and
+    leave the ROS context alive, so a node's ``close()`` can still talk to DDS (the recorder
+    drains the last step and finalises its bag there).
     """
-    def interrupt(signum: int, frame: Any) -> None:
-        raise KeyboardInterrupt
-
-    signal.signal(signal.SIGTERM, interrupt)
-    signal.signal(signal.SIGINT, interrupt)
+    install_stop_handlers()
     rclpy.init(args=sys.argv, signal_handler_options=SignalHandlerOptions.NO)
     node = None
     code = 0
     try:
         node = make_node()
+        raise_if_stopped()
         executor = SingleThreadedExecutor()
         executor.add_node(node)
         spin(node, executor)
@@ -71,8 +98,7 @@ def run(make_node: Callable[[], Node], spin: Callable[[Node, SingleThreadedExecu
     except (KeyboardInterrupt, ExternalShutdownException):
         code = getattr(node, "exit_code", 0) if node is not None else 0
     finally:
-        signal.signal(signal.SIGINT, signal.SIG_IGN)   # a second Ctrl-C must not cut close()
-        signal.signal(signal.SIGTERM, signal.SIG_IGN)
+        ignore_signals()
         if node is not None:
             close = getattr(node, "close", None)
             if close is not None:

@@ -22,7 +22,8 @@ from hybrid_sitl.timebase import ns_to_s
 
 AREAS = ("propulsion", "vehicle", "flight")
 # Figures that describe how a run was executed rather than what happened in it.
-RUN_ONLY_KEYS = frozenset({"engine", "wall_time_s", "real_time_factor", "bag", "report"})
+RUN_ONLY_KEYS = frozenset({"engine", "wall_time_s", "real_time_factor", "bag", "report",
+                           "late_messages"})
 
 
 def group_by_topic(records: Sequence[Record]) -> dict[str, list[Record]]:

@@ -9,6 +9,9 @@ Keys:
   ``/fc/state``) once it has reported APOGEE, else None.
 - ``fc_final_phase``: name of the last published phase; ``fc_abort_reason``: the reason of
   the first ABORT event, else None.
+- ``fc_landed_time_s``: when the flight computer reported ``LANDED`` (the stamp of its first
+  LANDED event), None if it never did (the run then ended on the plant's touchdown plus
+  ``touchdown_grace_s``, or at ``t_end_s``).
 """
 
 from __future__ import annotations
@@ -22,9 +25,10 @@ from hybrid_sitl.components.flight_phases import APOGEE, Phase
 from hybrid_sitl.engine.record import Record
 from hybrid_sitl.summary import float_column, messages, topic_records
 from hybrid_sitl.timebase import ns_to_s
-from hybrid_sitl.topics import FC_EVENTS, FC_STATE, ODOM
+from hybrid_sitl.topics import FC_EVENTS, FC_STATE, ODOM, SIM_EVENTS
 
-REQUIRES = (FC_EVENTS, FC_STATE)
+REQUIRES = (FC_EVENTS, FC_STATE, SIM_EVENTS)
+LANDED = "LANDED"
 
 
 def _stamp_ns(record: Record) -> int:
@@ -68,8 +72,10 @@ def summarize(records: Sequence[Record],
         apogee = float(last["apogee_altitude_m"])
     abort_reason = next((str(r.msg.get("detail", "")) for r in fc_events
                          if r.msg["name"] == "ABORT"), None)
+    landed = next((e["time_s"] for e in events if e["name"] == LANDED), None)
     return {
         "events": events,
+        "fc_landed_time_s": landed,
         "fc_apogee_estimate_m": apogee,
         "fc_final_phase": Phase(int(last["phase"])).name if last is not None else None,
         "fc_abort_reason": abort_reason,

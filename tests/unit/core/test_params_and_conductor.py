@@ -70,6 +70,21 @@ def test_conductor_ends_at_t_end_and_on_events() -> None:
     assert not c.is_last(14) and c.is_last(15) and c.end_reason == "event LANDED"
 
 
+def test_touchdown_ends_the_run_after_the_grace_period() -> None:
+    """The plant's TOUCHDOWN ends a run the flight computer never declares LANDED in, after
+    touchdown_grace_s; a LANDED inside the grace period ends it first."""
+    run = RunParams(step_s=0.01)
+    c = Conductor(run, SimClockParams(t_end_s=900.0, touchdown_grace_s=2.0))
+    c.observe(100, [{"name": "TOUCHDOWN"}])
+    assert not c.is_last(299) and c.is_last(300) and c.end_reason == "touchdown"
+    c = Conductor(run, SimClockParams(t_end_s=900.0, touchdown_grace_s=2.0))
+    c.observe(100, [{"name": "TOUCHDOWN"}])
+    c.observe(150, [{"name": "LANDED"}])
+    assert c.is_last(150) and c.end_reason == "event LANDED"
+    with pytest.raises(ParameterError):
+        SimClockParams(touchdown_grace_s=-1.0)
+
+
 def test_canonical_fills_defaults_and_coerces() -> None:
     msg = canonical("sensor_msgs/msg/Imu", {"header": {"stamp": 5}, "angular_velocity": {"x": 1}})
     assert msg["header"] == {"stamp": 5, "frame_id": ""}
@@ -85,6 +100,16 @@ def test_graph_plan_counts_readers_and_per_step_inputs() -> None:
             "toy_fc": {"component_class": "toys:ToyFc"}}
     g = plan(scen, ("toy_plant", "toy_fc"))
     assert g["participants"] == ["toy_plant", "toy_fc", "bag_recorder"]
+    assert g["container"] == {"nodes": ["toy_plant", "toy_fc"], "recorder": True,
+                              "outside_readers": {}}
+    assert g["isolated"] == []
+    mixed = plan(scen, ("toy_plant", "toy_fc"), isolate=["toy_fc"])
+    assert mixed["container"]["nodes"] == ["toy_plant"]
+    # toy_fc reads odom and baro from toy_plant, which stays in the container
+    assert mixed["container"]["outside_readers"] == {topics.ODOM: 1, topics.BARO: 1}
+    alone = plan(scen, ("toy_plant", "toy_fc"), isolate=["all"])
+    assert alone["container"] == {"nodes": [], "recorder": False, "outside_readers": {}}
+    assert alone["isolated"] == ["bag_recorder", "toy_fc", "toy_plant"]
     assert g["nodes"]["toy_fc"]["per_step_inputs"] == [topics.ODOM]
     # odom: toy_fc + recorder; events: sim_clock + recorder
     assert g["nodes"]["toy_plant"]["subscribers"][topics.ODOM] == 2
