@@ -91,6 +91,8 @@ class Stepper:
                 else:
                     convert = None
                 pubs.append((name, convert))
+                if convert is not None:   # compile its canonicaliser now, not in step 0
+                    canonical(typename, {})
             self.plan.append((comp, comp.subscribes, pubs, node))
         self.previous: Bus = {}
 

@@ -274,6 +274,11 @@ class Container:
                 self.executor.spin_once(timeout_sec=0.05)
         for host in self.hosts:
             host.refresh_readers()
+        for _ in range(500):   # serve what start-up queued (discovery, parameter events)
+            t0 = time.monotonic()
+            self.executor.spin_once(timeout_sec=0.0)
+            if time.monotonic() - t0 < 0.002:
+                break
         return True
 
     def _readers_matched(self) -> bool:

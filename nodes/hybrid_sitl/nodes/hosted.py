@@ -94,7 +94,8 @@ class HostedNode(Node):
 
     def publish_external(self, bus: dict[str, list[dict[str, Any]]]) -> list[Any]:
         """Publish this step's messages on the topics an outside reader has matched; return
-        the publishers of the sporadic ones (the container fences them)."""
+        their publishers (the container fences them: an outside participant has everything
+        of step k in its reader before tick k+1, per-step topics too)."""
         fence = []
         for t, pub in self.pubs.items():
             msgs = bus.get(t)
@@ -103,6 +104,5 @@ class HostedNode(Node):
             typename = topics.topic(t).type
             for msg in msgs:
                 pub.publish(to_ros(typename, msg))
-            if topics.topic(t).kind == topics.SPORADIC:
-                fence.append(pub)
+            fence.append(pub)
         return fence

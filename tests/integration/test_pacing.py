@@ -1,0 +1,68 @@
+"""Real-time pacing: ``--rtf X`` keeps the sim time on the wall clock (times X), with no
+drift, and a run that cannot keep the pace says so once, with how far behind it is.
+
+The ticks are timed as a user's node sees them: a separate rclpy process on the same DDS
+domain stamps every /clock message on arrival.
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from conftest_graph import DATA, assert_no_orphans, cli
+
+HERE = Path(__file__).resolve().parent
+WINDOW_S = 20.0       # wall seconds observed
+TOLERANCE_S = 0.020   # |sim - rtf * wall| over the whole window
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("rtf", [1.0, 5.0])
+def test_rtf_keeps_the_wall_clock_without_drift(tmp_path: Path, graph_env: dict,
+                                                rtf: float) -> None:
+    """Every tick over a 20 s window is within 20 ms of rtf x the wall time since tick 0;
+    the summary reports the achieved factor."""
+    out = tmp_path / "ticks.json"
+    listener = subprocess.Popen([sys.executable, str(HERE / "clock_listener.py"), str(out),
+                                 str(WINDOW_S)], env=graph_env)
+    summary = tmp_path / "summary.json"
+    scenario = tmp_path / "paced.yaml"   # the long toy run without its per-step sleep
+    scenario.write_text((DATA / "toy_long.yaml").read_text().replace("delay_s: 0.002",
+                                                                     "delay_s: 0.0"))
+    t_end = rtf * (WINDOW_S + 3.0)
+    res = cli(["run", str(scenario), "--rtf", str(rtf), "--t-end", str(t_end),
+               "--no-record", "--no-report", "--summary-json", str(summary)], graph_env,
+              timeout=120)
+    listener.wait(timeout=60)
+    assert res.returncode == 0, res.stdout + res.stderr
+    assert "cannot keep" not in res.stdout
+    ticks = json.loads(out.read_text())
+    sim0, wall0 = ticks[0]
+    window = [(s - sim0, w - wall0) for s, w in ticks if w - wall0 <= WINDOW_S]
+    assert window[-1][1] > WINDOW_S - 0.5, "the listener saw less than the window"
+    errors = [s - rtf * w for s, w in window]
+    assert max(abs(e) for e in errors) < TOLERANCE_S, (min(errors), max(errors))
+    # no drift: the error at the end of the window is no worse than at its start
+    assert abs(errors[-1]) < TOLERANCE_S
+    achieved = json.loads(summary.read_text())["real_time_factor"]
+    assert achieved == pytest.approx(rtf, rel=0.02)
+    assert_no_orphans(graph_env["HYBRID_SITL_TEST_TAG"])
+
+
+def test_a_pace_that_cannot_be_kept_is_reported_once(tmp_path: Path, graph_env: dict) -> None:
+    """toy_plant sleeps 10 ms in each 5 ms step: at --rtf 1 the run says once that it is
+    behind, and by how much, and finishes."""
+    scenario = tmp_path / "slow.yaml"
+    scenario.write_text((DATA / "toy.yaml").read_text().replace(
+        'component_class: "toys:ToyPlant"', 'component_class: "toys:ToyPlant"\n    delay_s: 0.01'))
+    res = cli(["run", str(scenario), "--rtf", "1", "--no-record", "--no-report"], graph_env,
+              timeout=120)
+    assert res.returncode == 0, res.stdout + res.stderr
+    lines = [line for line in res.stdout.splitlines() if "cannot keep real-time factor 1" in line]
+    assert len(lines) == 1, res.stdout
+    assert "s behind at t =" in lines[0] and "achieved" in lines[0]
