@@ -11,8 +11,6 @@ import subprocess
 import sys
 from pathlib import Path
 
-import pytest
-
 from hybrid_sitl import topics
 from hybrid_sitl.io import read_bag
 
