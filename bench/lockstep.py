@@ -1,11 +1,12 @@
-"""Lockstep throughput: the raw rclpy floor against our sim_clock, same process count.
+"""Lockstep throughput: the raw rclpy floor against our lockstep, same participant count.
 
 Both sides run on this machine with the shipped loopback Fast DDS profile, in their own
-ROS domains. The floor is a conductor plus N+1 trivial participants answering each tick
-from a callback (``_lockstep_floor.py``); ours is ``sim_clock`` plus N trivial components
-(``bench_null.py``) plus the bag recorder, launched by ``hybrid-sitl run`` (--no-record:
-the recorder still writes a temporary bag). Prints steps/s for both and their ratio
-(target: ours within 1.5x of the floor).
+ROS domains. The floor is a conductor plus N trivial participants, each its own process,
+answering each tick from a callback (``_lockstep_floor.py``). Ours runs N-1 trivial
+components (``bench_null.py``) plus the recorder with ``hybrid-sitl run --no-record``,
+twice: in the container process (the default: intra-process delivery, no DDS round trip)
+and with ``--isolate all`` (every node its own process over DDS, as the floor). Prints
+steps/s and the ratios floor/ours (target for the isolated graph: at most 1.5).
 
     python bench/lockstep.py [--participants N] [--steps STEPS]
 """
@@ -48,7 +49,8 @@ def floor(n: int, steps: int) -> float:
     return float(out.split("FLOOR")[1])
 
 
-def ours(n_null: int, steps: int, step_s: float = 0.005) -> float:
+def ours(n_null: int, steps: int, extra: tuple[str, ...] = (), step_s: float = 0.005
+         ) -> float:
     with tempfile.TemporaryDirectory() as tmp:
         scen = Path(tmp) / "bench.yaml"
         lines = ["/**:", "  ros__parameters:", f"    step_s: {step_s}",
@@ -58,7 +60,8 @@ def ours(n_null: int, steps: int, step_s: float = 0.005) -> float:
         scen.write_text("\n".join(lines) + "\n")
         summary = Path(tmp) / "summary.json"
         subprocess.run([sys.executable, "-m", "hybrid_sitl.cli", "run", str(scen), "--no-record",
-                        "--quiet", "--summary-json", str(summary)], env=env(202), check=True,
+                        "--quiet", "--summary-json", str(summary), *extra], env=env(202),
+                       check=True,
                        timeout=900, capture_output=True)
         data = json.loads(summary.read_text())
     return data["steps"] / data["wall_time_s"]
@@ -71,11 +74,13 @@ def main() -> None:
     ap.add_argument("--steps", type=int, default=3000)
     args = ap.parse_args()
     f = floor(args.participants, args.steps)
-    o = ours(args.participants - 1, args.steps)
+    c = ours(args.participants - 1, args.steps)
+    i = ours(args.participants - 1, args.steps, ("--isolate", "all"))
     print(f"participants: {args.participants} (+ conductor), steps: {args.steps}")
-    print(f"raw rclpy floor : {f:8.1f} steps/s")
-    print(f"hybrid-sitl     : {o:8.1f} steps/s")
-    print(f"ratio floor/ours: {f / o:8.2f}  (target <= 1.5)")
+    print(f"raw rclpy floor (processes)  : {f:9.1f} steps/s")
+    print(f"hybrid-sitl container        : {c:9.1f} steps/s   floor/ours {f / c:6.3f}")
+    print(f"hybrid-sitl --isolate all    : {i:9.1f} steps/s   floor/ours {f / i:6.3f}  "
+          "(target <= 1.5)")
 
 
 if __name__ == "__main__":

@@ -64,3 +64,37 @@ def test_minimal_fc_flies_phoenix(tmp_path: Path, graph_env: dict) -> None:
     assert data["apogee_m"] > 3000.0 and data["landing_speed_m_s"] < 10.0
     assert_no_orphans(graph_env["HYBRID_SITL_TEST_TAG"])
     assert os.path.exists(tmp_path / "bag" / "metadata.yaml")
+
+
+@pytest.mark.slow
+def test_naive_fc_flight_ends_on_touchdown(tmp_path: Path, graph_env: dict) -> None:
+    """A README-contract flight computer that sends commands and StepDone every tick, never
+    waits for acknowledgements and reports no events flies Phoenix-1A, and the run ends on
+    the plant's touchdown plus the grace period instead of the 900 s backstop; the summary
+    says the flight computer never reported LANDED, and late messages are counted, with one
+    warning at most."""
+    user_env = setup_bash_env(graph_env)
+    log = (tmp_path / "naive_fc.log").open("w")
+    fc = subprocess.Popen(["python3", str(REPO / "tests" / "e2e" / "naive_fc.py"), "--ros-args",
+                           "--params-file", str(SCENARIO)], env=user_env, cwd=tmp_path,
+                          stdout=log, stderr=subprocess.STDOUT, text=True)
+    try:
+        summary = tmp_path / "summary.json"
+        res = cli(["run", str(SCENARIO), "--without", "flight_computer", "--participant",
+                   "/naive_fc", "--no-record", "--no-report", "--quiet",
+                   "--summary-json", str(summary)], graph_env, timeout=1500)
+        assert res.returncode == 0, res.stdout + res.stderr
+    finally:
+        fc.terminate()
+        fc.wait(timeout=30)
+        log.close()
+    data = json.loads(summary.read_text())
+    assert data["end_reason"] == "touchdown"
+    assert data["fc_landed_time_s"] is None and data["events"] == []
+    grace = 5.0   # sim_clock.touchdown_grace_s (default)
+    assert grace <= data["sim_time_s"] - data["landing_time_s"] <= grace + 0.02
+    assert data["apogee_m"] > 3000.0 and data["landing_speed_m_s"] < 10.0
+    assert sum("late message" in line for line in res.stdout.splitlines()) <= 1
+    assert all(isinstance(n, int) for by_topic in data["late_messages"].values()
+               for n in by_topic.values())
+    assert_no_orphans(graph_env["HYBRID_SITL_TEST_TAG"])

@@ -20,7 +20,8 @@ from __future__ import annotations
 import time
 from typing import Any
 
-from rclpy.executors import SingleThreadedExecutor
+from rclpy.executors import Executor
+from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
 from rclpy.serialization import serialize_message
 
@@ -76,11 +77,9 @@ class BagRecorder(Node):
 
     def close(self) -> None:
         """Drain the final step, write what is left and finalise the bag."""
-        from rclpy.executors import SingleThreadedExecutor as Exec
-
         ls = self.lockstep
         final = self.last_tick
-        executor = Exec()
+        executor = EventsExecutor()
         executor.add_node(self)
         deadline = time.monotonic() + self.drain_timeout_s
         try:
@@ -101,7 +100,7 @@ def main() -> None:
     run(BagRecorder, spin)
 
 
-def spin(node: BagRecorder, executor: SingleThreadedExecutor) -> None:
+def spin(node: BagRecorder, executor: Executor) -> None:
     """The lockstep loop."""
     spin_lockstep(node, executor)
 

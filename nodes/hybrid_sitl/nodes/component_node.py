@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from typing import Any, ClassVar
 
-from rclpy.executors import SingleThreadedExecutor
+from rclpy.executors import Executor
 from rclpy.node import Node
 
 from hybrid_sitl.nodes.hosted import build_component, serve_triggers
@@ -40,7 +40,7 @@ class ComponentNode(Node):
         return self.component.step(t_ns, inputs)
 
 
-def spin_lockstep(node: Node, executor: SingleThreadedExecutor) -> None:
+def spin_lockstep(node: Node, executor: Executor) -> None:
     """Serve callbacks and run steps until shutdown (steps run outside the callbacks)."""
     lockstep: Lockstep = node.lockstep
     while True:

@@ -60,7 +60,7 @@ from hybrid_sitl.nodes import qos
 from hybrid_sitl.nodes.convert import from_ros
 from hybrid_sitl.nodes.hosted import HostedNode
 from hybrid_sitl.nodes.hosted_recorder import HostedRecorder
-from hybrid_sitl.nodes.lockstep import stamp_ns, wait_acked
+from hybrid_sitl.nodes.lockstep import stamp_ns, take_all, wait_acked
 from hybrid_sitl.nodes.runtime import (
     ignore_signals,
     install_stop_handlers,
@@ -116,6 +116,10 @@ class Container:
         self.recorder = HostedRecorder(dict(graph.get("topics", {})), internal,
                                        keep=bool(self.summary_path)) \
             if spec.get("recorder") else None
+        # after a StepDone, what a participant published without counting it is taken at
+        # once (the container's inbox and the recorder's raw readers)
+        self.drains = [(sub, sub.callback) for node in self.nodes for sub in node.subscriptions
+                       if sub.topic_name in self.inbox_topics or node is self.recorder]
         ours = {f"/{n}" for n in hosted} | ({"/bag_recorder"} if self.recorder else set())
         self.clock.participants = self.clock.participants - ours
         self.clock.announcing = self.clock.announcing - ours
@@ -337,8 +341,8 @@ class Container:
             self.executor.spin_once(timeout_sec=0.01)
             raise_if_stopped()
         clock.done.pop(step, None)
-        for _ in range(3):   # what a participant published without counting it
-            self.executor.spin_once(timeout_sec=0.0)
+        for sub, callback in self.drains:   # what a participant published without counting
+            take_all(sub, callback)
 
     def _finish(self, step: int, wall_s: float) -> None:
         """The last step: what came late, the bag, the summary, the END line."""

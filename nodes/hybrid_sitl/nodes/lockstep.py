@@ -179,12 +179,7 @@ class Lockstep:
     def drain(self) -> None:
         """Take every message the input readers hold right now (see the module docstring)."""
         for topic, sub in self.subs.items():
-            with sub.handle:
-                while True:
-                    taken = sub.handle.take_message(sub.msg_type, sub.raw)
-                    if taken is None:
-                        break
-                    self._on_input(topic, taken[0])
+            take_all(sub, lambda m, topic=topic: self._on_input(topic, m))
 
     def publish(self, step: int, outputs: dict[str, list[dict[str, Any]]]) -> None:
         """Publish a step's outputs, fence the sporadic ones, then StepDone (counting them,
@@ -246,6 +241,17 @@ class Lockstep:
         elif now - self._created > 10.0 and now - self._last_note > 5.0:
             self._last_note = now
             self.node.get_logger().info(f"waiting for: {'; '.join(missing)}")
+
+
+def take_all(sub: Any, callback: Callable[[Any], None]) -> None:
+    """Hand ``callback`` every message ``sub``'s reader holds right now, without an executor
+    (the executor takes one message per subscription and wait)."""
+    with sub.handle:
+        while True:
+            taken = sub.handle.take_message(sub.msg_type, sub.raw)
+            if taken is None:
+                return
+            callback(taken[0])
 
 
 def raw_stamp_ns(data: bytes) -> int:

@@ -9,7 +9,8 @@ from collections.abc import Callable
 from typing import Any
 
 import rclpy
-from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.executors import Executor, ExternalShutdownException
+from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 
@@ -72,13 +73,14 @@ def ignore_signals() -> None:
     signal.signal(signal.SIGTERM, signal.SIG_IGN)
 
 
-def run(make_node: Callable[[], Node], spin: Callable[[Node, SingleThreadedExecutor], None]
-        ) -> None:
+def run(make_node: Callable[[], Node], spin: Callable[[Node, Executor], None]) -> None:
     """Create the node, spin it with ``spin`` and shut down cleanly (exit 2 on bad input).
 
     SIGINT and SIGTERM stop ``spin`` at its next safe point (:func:`raise_if_stopped`) and
     leave the ROS context alive, so a node's ``close()`` can still talk to DDS (the recorder
-    drains the last step and finalises its bag there).
+    drains the last step and finalises its bag there). The executor is rclpy's
+    EventsExecutor: the SingleThreadedExecutor rebuilds its wait set on every spin, which
+    cost a lockstep node 80 % of its time (py-spy, bench/lockstep.py).
     """
     install_stop_handlers()
     rclpy.init(args=sys.argv, signal_handler_options=SignalHandlerOptions.NO)
@@ -87,7 +89,7 @@ def run(make_node: Callable[[], Node], spin: Callable[[Node, SingleThreadedExecu
     try:
         node = make_node()
         raise_if_stopped()
-        executor = SingleThreadedExecutor()
+        executor = EventsExecutor()
         executor.add_node(node)
         spin(node, executor)
         code = getattr(node, "exit_code", 0)
