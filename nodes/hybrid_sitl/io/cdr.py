@@ -1,291 +1,502 @@
-"""Core message dicts <-> CDR bytes for any type a :class:`~hybrid_sitl.io.msgdefs.TypeLibrary`
-knows, through rosbags' serialiser (``Typestore.serialize_cdr`` / ``deserialize_cdr``).
+"""Core message dicts <-> CDR bytes, with a function compiled once per type from its field
+plan (:class:`hybrid_sitl.messages.TypeLibrary`, the one schema source).
 
-Core dict convention (``hybrid_sitl.components.base``): keys are the ROS field names, nested
-messages are nested dicts, arrays are lists, and every ``builtin_interfaces/msg/Time`` (so
-``header.stamp``, ``Clock.clock``) and ``builtin_interfaces/msg/Duration`` is one integer
-of nanoseconds (``hybrid_sitl.timebase`` conversions: sec = ns // 1e9, nanosec = ns % 1e9).
+CDR here is what rclpy's ``serialize_message`` (Fast CDR, XCDR version 1) writes for
+ROS 2: the 4-byte encapsulation header (``00 01 00 00``, little endian), then the fields
+in order, each primitive aligned to its own size counted from the end of that header
+(float64 and 64-bit integers to 8), a string as uint32 length (with the NUL), its UTF-8
+bytes and a NUL, a sequence as uint32 count then its elements (no alignment for an empty
+one), a fixed array as its elements, a nested message inline. Padding bytes are written as
+zeros (rclpy leaves them uninitialised; see tests/unit/bags/test_cdr_vs_rclpy.py).
 
-Encoding fills every field a dict leaves out (or sets to None) with its default: the
-default written in the .msg (``float64 w 1`` of geometry_msgs/Quaternion, when the library
-holds the .msg text), else 0, 0.0, False, "", a fixed-size array of those, an empty
-sequence, or a default nested message. A key that is not a field of the type is an error
-(a misspelt field would otherwise be silently dropped). Decoding returns every field; a
-decoded dict encodes back to the same bytes, and a dict of representable values decodes
-back to the same dict. ``byte`` is an octet 0..255; float32 values round to float32.
+The compiled encoder reads every field with one subscription, packs each run of fixed
+fields whose alignment is known at compile time with one ``struct.Struct`` (padding
+included), pads at run time only after a string or sequence, and checks each dict's key
+count so a misspelt field cannot be dropped silently. When the dict is not complete (a
+field left out or None, which means "default"), :func:`encode` completes it with the
+schema's defaults, checks it with messages naming the field, and encodes again.
+
+Core dict convention (``hybrid_sitl.components.base``): keys are the ROS field names,
+nested messages are nested dicts, arrays are lists, and every
+``builtin_interfaces/msg/Time`` or ``Duration`` is one integer of nanoseconds (sec = ns //
+1e9, nanosec = ns % 1e9). A decoded dict encodes back to the same bytes; ``byte`` is an
+octet 0..255; float32 values round to float32. ``wstring`` is not supported.
 """
 
 from __future__ import annotations
 
-import ast
-import keyword
 import struct
 import weakref
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from typing import Any
 
 import numpy as np
-from rosbags.serde import SerdeError
-from rosbags.typesys.base import Nodetype
 
-from hybrid_sitl.io.msgdefs import TypeLibrary, default_library, normalize_type
-from hybrid_sitl.timebase import ns_to_stamp, stamp_to_ns
+from hybrid_sitl.messages import Field, MsgDefError, TypeLibrary, default_library, normalize_type
+from hybrid_sitl.timebase import NS_PER_S
 
-__all__ = ["CdrError", "decode", "default_msg", "encode"]
+__all__ = ["CdrError", "decode", "decoder", "default_msg", "encode", "encoder"]
 
-_TIME_TYPES = frozenset({"builtin_interfaces/msg/Time", "builtin_interfaces/msg/Duration"})
-_DTYPES: dict[str, Any] = {
-    "bool": np.bool_, "byte": np.uint8, "char": np.uint8, "int8": np.int8, "uint8": np.uint8,
-    "int16": np.int16, "uint16": np.uint16, "int32": np.int32, "uint32": np.uint32,
-    "int64": np.int64, "uint64": np.uint64, "float32": np.float32, "float64": np.float64,
-}
+HEADER_LE = b"\x00\x01\x00\x00"
+_CHAR = {"bool": "?", "byte": "B", "char": "B", "octet": "B", "int8": "b", "uint8": "B",
+         "int16": "h", "uint16": "H", "int32": "i", "uint32": "I", "int64": "q",
+         "uint64": "Q", "float32": "f", "float64": "d"}
+_OCTETS = frozenset({"byte", "char", "octet", "uint8"})
+_INT_RANGE = {c: (0, 2 ** (8 * struct.calcsize(c)) - 1) if c.isupper()
+              else (-2 ** (8 * struct.calcsize(c) - 1), 2 ** (8 * struct.calcsize(c) - 1) - 1)
+              for c in "bBhHiIqQ"}
+_ZEROS = tuple(bytes(k) for k in range(8))
 
 
 class CdrError(ValueError):
     """A message dict does not fit its type, or bytes do not decode as the type."""
 
 
-def _scalar_default(base: str) -> Any:
-    if base == "bool":
-        return False
-    if base.startswith(("string", "wstring")):
-        return ""
-    if base.startswith("float"):
-        return 0.0
-    return 0
+class _Shape(Exception):  # noqa: N818 - internal signal: "not a complete dict, complete it"
+    """A dict has another number of keys than its type has fields."""
 
 
-def _typed_default(desc: tuple, value: Any) -> Any:
-    if desc[0] != Nodetype.BASE:
-        return value
-    base = desc[1][0]
-    if base.startswith("float"):
-        return float(value)
-    if base == "bool":
-        return bool(value)
-    if base in _DTYPES:
-        return int(value)
-    return value
+# Everything a compiled encoder raises on an incomplete or mistyped dict.
+_RETRY = (_Shape, KeyError, TypeError, AttributeError, IndexError, ValueError,
+          OverflowError, struct.error)
 
 
-def _strip_comment(line: str) -> str:
-    """The line up to its first ``#`` outside a quoted string."""
-    quote = ""
-    for i, ch in enumerate(line):
-        if quote:
-            quote = "" if ch == quote else quote
-        elif ch in "'\"":
-            quote = ch
-        elif ch == "#":
-            return line[:i]
-    return line
+class _Source:
+    """Source text of one compiled function, with the alignment known at compile time.
+
+    The position is known modulo ``mod`` (1, 2, 4 or 8) to be ``res``, counted from the
+    end of the encapsulation header. Pending fixed fields (``fmt``) become one Struct.
+    """
+
+    def __init__(self, library: TypeLibrary, order: str) -> None:
+        self.lib = library
+        self.order = order
+        self.lines: list[str] = []
+        self.env: dict[str, Any] = {"Z": _ZEROS, "NS": NS_PER_S, "CdrError": CdrError,
+                                    "_Shape": _Shape, "pack": struct.pack,
+                                    "unpack_from": struct.unpack_from}
+        self.depth = 1
+        self.count = 0
+        self.mod, self.res = 8, 0
+        self.fmt: list[str] = []
+
+    def var(self, stem: str) -> str:
+        self.count += 1
+        return f"{stem}{self.count}"
+
+    def emit(self, text: str) -> None:
+        self.lines.append("    " * self.depth + text)
+
+    def pad(self, align: int, pos: str) -> int | str:
+        """Align the position to ``align``: the number of pad bytes when the alignment is
+        known here, else the expression that computes it from ``pos`` at run time."""
+        if self.mod >= align:
+            pad = -self.res % align
+            self.res = (self.res + pad) % self.mod
+            return pad
+        self.mod, self.res = align, 0
+        return f"(4 - {pos}) & {align - 1}"
+
+    def advance(self, size: int) -> None:
+        self.res = (self.res + size) % self.mod
+
+    def unknown(self) -> None:
+        self.mod, self.res = 1, 0
+
+    def after_sequence(self, before: tuple[int, int], size: int) -> None:
+        """State after a sequence of ``size``-byte elements: the empty and the non-empty
+        cases merged (the largest power of two on which both agree)."""
+        filled_mod = min(self.mod, size & -size)
+        filled = (filled_mod, self.res % filled_mod)
+        mod = min(before[0], filled[0])
+        while mod > 1 and before[1] % mod != filled[1] % mod:
+            mod //= 2
+        self.mod, self.res = mod, before[1] % mod
+
+    def compile(self, name: str, header: list[str]) -> Callable[..., Any]:
+        src = "\n".join(header + self.lines)
+        exec(compile(src, f"<{name}>", "exec"), self.env)  # noqa: S102 - our own source
+        return self.env["run"]
 
 
-def _parse_default(text: str) -> Any:
-    if text.lower() in ("true", "false"):
-        return text.lower() == "true"
-    try:
-        return ast.literal_eval(text)
-    except (ValueError, SyntaxError):
-        return text
+class _Encoder(_Source):
+    def __init__(self, library: TypeLibrary) -> None:
+        super().__init__(library, "<")
+        self.args: list[str] = []
+
+    def flush(self) -> None:
+        if self.fmt:
+            name = self.var("S")
+            self.env[name] = struct.Struct("<" + "".join(self.fmt))
+            self.emit(f"b += {name}.pack({', '.join(self.args)})")
+            self.fmt, self.args = [], []
+
+    def align(self, align: int) -> None:
+        pad = self.pad(align, "len(b)")
+        if isinstance(pad, str):
+            self.flush()
+            self.emit(f"b += Z[{pad}]")
+        elif pad:
+            self.fmt.append(f"{pad}x")
+
+    def put(self, char: str, count: int, args: list[str]) -> None:
+        size = struct.calcsize(char)
+        self.align(size)
+        self.fmt.append(char if count == 1 else f"{count}{char}")
+        self.args.extend(args)
+        self.advance(size * count)
+
+    def message(self, typ: str, d: str, path: str) -> None:
+        fields = self.lib.fields(typ)
+        self.emit(f"if len({d}) != {len(fields)}: raise _Shape")
+        for f in fields:
+            self.field(f, f"{d}[{f.name!r}]", f"{path}.{f.name}")
+
+    def field(self, f: Field, v: str, path: str) -> None:
+        if not f.container:
+            self.element(f, v, path)
+            return
+        x = self.var("x")
+        self.emit(f"{x} = {v}")
+        if f.container == "array":
+            self.emit(f"if len({x}) != {f.size}: raise CdrError("
+                      f"f'{path}: fixed array of {f.size}, got {{len({x})}} values')")
+            if f.element in _CHAR:
+                self.put(_CHAR[f.element], f.size, [f"*{x}"])
+            else:
+                self.loop(f, x, path)
+            return
+        n = self.var("n")
+        self.emit(f"{n} = len({x})")
+        if f.size:
+            self.emit(f"if {n} > {f.size}: raise CdrError("
+                      f"f'{path}: bounded sequence of at most {f.size}, got {{{n}}}')")
+        self.put("I", 1, [n])
+        if f.element not in _CHAR:
+            self.loop(f, x, path)
+            return
+        self.flush()
+        char = _CHAR[f.element]
+        size = struct.calcsize(char)
+        before = (self.mod, self.res)
+        self.emit(f"if {n}:")
+        self.depth += 1
+        pad = self.pad(size, "len(b)")
+        if pad:
+            self.emit(f"b += Z[{pad}]")
+        self.emit(f"b += bytes({x})" if f.element in _OCTETS
+                  else f"b += pack(f'<{{{n}}}{char}', *{x})")
+        self.depth -= 1
+        self.after_sequence(before, size)
+
+    def loop(self, f: Field, x: str, path: str) -> None:
+        self.flush()
+        e = self.var("e")
+        self.emit(f"for {e} in {x}:")
+        self.depth += 1
+        self.unknown()
+        self.element(f, e, f"{path}[]")
+        self.flush()
+        self.depth -= 1
+        self.unknown()
+
+    def element(self, f: Field, v: str, path: str) -> None:
+        if f.is_time:
+            t = self.var("t")
+            self.emit(f"{t} = {v}")
+            self.put("i", 1, [f"{t} // NS"])
+            self.put("I", 1, [f"{t} % NS"])
+        elif f.is_message:
+            m = self.var("m")
+            self.emit(f"{m} = {v}")
+            self.message(f.element, m, path)
+        elif f.element == "string":
+            s = self.var("s")
+            if f.string_bound:
+                self.emit(f"if len({v}) > {f.string_bound}: raise CdrError("
+                          f"f'{path}: string of at most {f.string_bound} characters')")
+            self.emit(f"{s} = {v}.encode()")
+            self.put("I", 1, [f"len({s}) + 1"])
+            self.flush()
+            self.emit(f"b += {s}")
+            self.emit("b.append(0)")
+            self.unknown()
+        elif f.element in _CHAR:
+            self.put(_CHAR[f.element], 1, [v])
+        else:
+            raise CdrError(f"{path}: {f.element} is not supported")
 
 
-# (message class, ((field name, attribute name, field description), ...), field names)
-_Plan = tuple[type, tuple[tuple[str, str, tuple], ...], frozenset[str]]
+class _Decoder(_Source):
+    def __init__(self, library: TypeLibrary, order: str) -> None:
+        super().__init__(library, order)
+        self.items = 0          # values in the pending Struct
+        self.tuple = ""         # name of the tuple the pending Struct unpacks into
+
+    def flush(self) -> None:
+        if self.fmt:
+            name = self.var("S")
+            self.env[name] = s = struct.Struct(self.order + "".join(self.fmt))
+            self.emit(f"{self.tuple} = {name}.unpack_from(d, o)")
+            self.emit(f"o += {s.size}")
+            self.fmt, self.items, self.tuple = [], 0, ""
+
+    def align(self, align: int) -> None:
+        pad = self.pad(align, "o")
+        if isinstance(pad, str):
+            self.flush()
+            self.emit(f"o += {pad}")
+        elif pad:
+            self.fmt.append(f"{pad}x")
+
+    def take(self, char: str, count: int) -> tuple[str, int]:
+        """Read ``count`` items; returns (tuple name, index of the first)."""
+        size = struct.calcsize(char)
+        self.align(size)
+        if not self.tuple:
+            self.tuple = self.var("r")
+        self.fmt.append(char if count == 1 else f"{count}{char}")
+        first = self.items
+        self.items += count
+        self.advance(size * count)
+        return self.tuple, first
+
+    def message(self, typ: str) -> str:
+        items = [f"{f.name!r}: {self.field(f)}" for f in self.lib.fields(typ)]
+        return "{" + ", ".join(items) + "}"
+
+    def field(self, f: Field) -> str:
+        if not f.container:
+            return self.element(f)
+        if f.container == "array" and f.element in _CHAR:
+            r, i = self.take(_CHAR[f.element], f.size)
+            return f"list({r}[{i}:{i + f.size}])"
+        if f.container == "array":
+            return self.loop(f, str(f.size))
+        r, i = self.take("I", 1)
+        n = self.var("n")
+        self.flush()
+        self.emit(f"{n} = {r}[{i}]")
+        if f.element not in _CHAR:
+            return self.loop(f, n)
+        char = _CHAR[f.element]
+        size = struct.calcsize(char)
+        x = self.var("x")
+        before = (self.mod, self.res)
+        self.emit(f"if {n}:")
+        self.depth += 1
+        pad = self.pad(size, "o")
+        if pad:
+            self.emit(f"o += {pad}")
+        if f.element in _OCTETS:
+            self.emit(f"{x} = list(d[o:o + {n}])")
+        else:
+            self.emit(f"{x} = list(unpack_from(f'{self.order}{{{n}}}{char}', d, o))")
+        self.emit(f"o += {size} * {n}")
+        self.depth -= 1
+        self.emit("else:")
+        self.emit(f"    {x} = []")
+        self.after_sequence(before, size)
+        return x
+
+    def loop(self, f: Field, count: str) -> str:
+        self.flush()
+        out = self.var("l")
+        self.emit(f"{out} = []")
+        self.emit(f"for _ in range({count}):")
+        self.depth += 1
+        self.unknown()
+        value = self.element(f)
+        self.flush()
+        self.emit(f"{out}.append({value})")
+        self.depth -= 1
+        self.unknown()
+        return out
+
+    def element(self, f: Field) -> str:
+        if f.is_time:
+            r, i = self.take("i", 1)
+            self.take("I", 1)
+            return f"{r}[{i}] * NS + {r}[{i + 1}]"
+        if f.is_message:
+            return self.message(f.element)
+        if f.element == "string":
+            r, i = self.take("I", 1)
+            self.flush()
+            s = self.var("s")
+            self.emit(f"{s} = str(d[o:o + {r}[{i}] - 1], 'utf-8')")
+            self.emit(f"o += {r}[{i}]")
+            self.unknown()
+            return s
+        if f.element in _CHAR:
+            r, i = self.take(_CHAR[f.element], 1)
+            return f"{r}[{i}]"
+        raise CdrError(f"{f.name}: {f.element} is not supported")
 
 
-class _Codec:
-    """Per-library conversion tables, built lazily per type."""
+def _compile_encoder(library: TypeLibrary, typ: str) -> Callable[[Mapping[str, Any]], bytes]:
+    gen = _Encoder(library)
+    gen.message(typ, "m", typ.rsplit("/", 1)[-1])
+    gen.flush()
+    gen.emit("return bytes(b)")
+    return gen.compile(f"encode {typ}", ["def run(m):", f"    b = bytearray({HEADER_LE!r})"])
+
+
+def _compile_decoder(library: TypeLibrary, typ: str, order: str
+                     ) -> Callable[[bytes | memoryview], dict[str, Any]]:
+    gen = _Decoder(library, order)
+    value = gen.message(typ)
+    gen.flush()
+    gen.emit("if o > len(d): raise CdrError(f'data ends after {len(d)} bytes')")
+    gen.emit(f"return {value}")
+    return gen.compile(f"decode {typ}", ["def run(d):", "    o = 4"])
+
+
+class _Codecs:
+    """Compiled functions of one library, per type."""
 
     def __init__(self, library: TypeLibrary) -> None:
         self.library = library
-        self.store = library.typestore
-        self._msg_defaults: dict[str, dict[str, Any]] = {}
-        self._plans: dict[str, _Plan] = {}
-        self._defaults: dict[str, dict[str, Any]] = {}
-        self._default_objs: dict[str, Any] = {}
-
-    def written_defaults(self, typ: str) -> dict[str, Any]:
-        """Defaults written in the type's .msg text (``float64 w 1``); constants excluded."""
-        if typ not in self._msg_defaults:
-            out: dict[str, Any] = {}
-            try:
-                text = self.library.own_text(typ)
-            except LookupError:
-                text = ""
-            for line in text.splitlines():
-                tokens = _strip_comment(line).split(None, 2)
-                if len(tokens) == 3 and "=" not in tokens[1] and not tokens[2].startswith("="):
-                    out[tokens[1]] = _parse_default(tokens[2].strip())
-            self._msg_defaults[typ] = out
-        return self._msg_defaults[typ]
-
-    # ---- dict -> rosbags object -------------------------------------------------------
-    def build(self, typ: str, value: Any, path: str) -> Any:
-        if typ in _TIME_TYPES:
-            if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
-                raise CdrError(f"{path}: {typ} is an integer of nanoseconds, got {value!r}")
-            sec, nanosec = ns_to_stamp(int(value))
-            return self.store.types[typ](sec=sec, nanosec=nanosec)
-        if not isinstance(value, Mapping):
-            raise CdrError(f"{path}: {typ} must be a mapping, got {type(value).__name__}")
-        cls, entries, names = self._plan(typ)
-        if not value:
-            return self._default_obj(typ)
-        for key in value:
-            if key not in names:
-                unknown = sorted(k for k in value if k not in names)
-                raise CdrError(f"{path}: {typ} has no field {', '.join(unknown)} "
-                               f"(fields: {', '.join(e[0] for e in entries)})")
-        defaults = self._default_fields(typ)
-        kwargs = {}
-        for name, attr, desc in entries:
-            field_value = value.get(name)
-            kwargs[attr] = (defaults[attr] if field_value is None
-                            else self.build_field(desc, field_value, f"{path}.{name}"))
-        return cls(**kwargs)
-
-    def _plan(self, typ: str) -> _Plan:
-        plan = self._plans.get(typ)
-        if plan is None:
-            fields = self.store.fielddefs[typ][1]
-            entries = tuple((name, _attr(name), desc) for name, desc in fields)
-            plan = self._plans[typ] = (self.store.types[typ], entries,
-                                       frozenset(name for name, _ in fields))
-        return plan
-
-    def _default_fields(self, typ: str) -> dict[str, Any]:
-        """``{attribute: default value object}``; shared between messages, never mutated."""
-        fields = self._defaults.get(typ)
-        if fields is None:
-            written = self.written_defaults(typ)
-            fields = {}
-            for name, attr, desc in self._plan(typ)[1]:
-                has_default = name in written and not _is_message(desc)
-                value = _typed_default(desc, written[name]) if has_default else None
-                fields[attr] = self.build_field(desc, value, f"{typ}.{name}")
-            self._defaults[typ] = fields
-        return fields
-
-    def _default_obj(self, typ: str) -> Any:
-        obj = self._default_objs.get(typ)
-        if obj is None:
-            obj = self._default_objs[typ] = self._plan(typ)[0](**self._default_fields(typ))
-        return obj
-
-    def build_field(self, desc: tuple, value: Any, path: str) -> Any:
-        kind = desc[0]
-        if kind == Nodetype.BASE:
-            base, _ = desc[1]
-            if value is None:
-                return _scalar_default(base)
-            if base == "byte":  # an octet 0..255 in the core; rosbags packs it as int8
-                if not 0 <= value <= 255:
-                    raise CdrError(f"{path}: byte must be in [0, 255], got {value!r}")
-                return value - 256 if value > 127 else value
-            return value
-        if kind == Nodetype.NAME:
-            return self.build(desc[1], _empty(desc[1]) if value is None else value, path)
-        (sub_kind, sub), size = desc[1]
-        if value is None:
-            value = [None] * size if kind == Nodetype.ARRAY else []
-        if kind == Nodetype.ARRAY and len(value) != size:
-            raise CdrError(f"{path}: fixed array of {size}, got {len(value)} values")
-        if kind == Nodetype.SEQUENCE and size and len(value) > size:
-            raise CdrError(f"{path}: bounded sequence of at most {size}, got {len(value)}")
-        if sub_kind == Nodetype.BASE:
-            base = sub[0]
-            if base in _DTYPES:
-                items = [_scalar_default(base) if v is None else v for v in value]
-                try:
-                    return np.array(items, dtype=_DTYPES[base])
-                except (OverflowError, ValueError, TypeError) as exc:
-                    raise CdrError(f"{path}: {exc}") from None
-            return [_scalar_default(base) if v is None else v for v in value]
-        return [self.build(sub, _empty(sub) if v is None else v, f"{path}[{i}]")
-                for i, v in enumerate(value)]
-
-    # ---- rosbags object -> dict -------------------------------------------------------
-    def to_dict(self, typ: str, obj: Any) -> Any:
-        if typ in _TIME_TYPES:
-            return stamp_to_ns(obj.sec, obj.nanosec)
-        out = {}
-        for name, desc in self.store.fielddefs[typ][1]:
-            out[name] = self.field_to_py(desc, getattr(obj, _attr(name)))
-        return out
-
-    def field_to_py(self, desc: tuple, value: Any) -> Any:
-        kind = desc[0]
-        if kind == Nodetype.BASE:
-            return value & 0xFF if desc[1][0] == "byte" else value
-        if kind == Nodetype.NAME:
-            return self.to_dict(desc[1], value)
-        (sub_kind, sub), _ = desc[1]
-        if sub_kind == Nodetype.BASE:
-            if isinstance(value, np.ndarray):
-                dtype = _DTYPES.get(sub[0])
-                return (value.astype(dtype) if dtype is not None else value).tolist()
-            return list(value)
-        return [self.to_dict(sub, v) for v in value]
+        self.encoders: dict[str, Callable[[Mapping[str, Any]], bytes]] = {}
+        self.decoders: dict[tuple[str, str], Callable[[Any], dict[str, Any]]] = {}
 
 
-def _is_message(desc: tuple) -> bool:
-    if desc[0] == Nodetype.NAME:
-        return True
-    return desc[0] != Nodetype.BASE and desc[1][0][0] == Nodetype.NAME
+_CODECS: weakref.WeakKeyDictionary[TypeLibrary, _Codecs] = weakref.WeakKeyDictionary()
 
 
-def _empty(typ: str) -> Any:
-    return 0 if typ in _TIME_TYPES else {}
-
-
-def _attr(name: str) -> str:
-    return f"{name}_" if keyword.iskeyword(name) else name
-
-
-_CODECS: weakref.WeakKeyDictionary[TypeLibrary, _Codec] = weakref.WeakKeyDictionary()
-
-
-def _codec(library: TypeLibrary | None) -> _Codec:
+def _codecs(library: TypeLibrary | None) -> _Codecs:
     lib = library if library is not None else default_library()
-    codec = _CODECS.get(lib)
-    if codec is None:
-        codec = _CODECS[lib] = _Codec(lib)
-    return codec
+    codecs = _CODECS.get(lib)
+    if codecs is None:
+        codecs = _CODECS[lib] = _Codecs(lib)
+    return codecs
 
 
-def _known(codec: _Codec, type_name: str) -> str:
-    typ = normalize_type(type_name)
-    if typ not in codec.store.fielddefs:
+def _known(library: TypeLibrary, type_name: str) -> str:
+    try:
+        typ = normalize_type(type_name)
+    except MsgDefError as exc:
+        raise CdrError(str(exc)) from None
+    if not library.knows(typ):
         raise CdrError(f"unknown message type {typ}")
     return typ
 
 
+def encoder(type_name: str, library: TypeLibrary | None = None
+            ) -> Callable[[Mapping[str, Any]], bytes]:
+    """The encoder of ``type_name``: ``msg dict -> CDR bytes``, completing incomplete
+    dicts as :func:`encode` does. Look it up once and call it per message."""
+    codecs = _codecs(library)
+    typ = _known(codecs.library, type_name)
+    fast = codecs.encoders.get(typ)
+    if fast is None:
+        fast = codecs.encoders[typ] = _compile_encoder(codecs.library, typ)
+    lib = codecs.library
+
+    def encode_one(msg: Mapping[str, Any]) -> bytes:
+        try:
+            return fast(msg)
+        except CdrError:
+            raise
+        except _RETRY:
+            pass
+        full = _complete(lib, typ, msg, typ.rsplit("/", 1)[-1])
+        try:
+            return fast(full)
+        except CdrError:
+            raise
+        except _RETRY as exc:
+            raise CdrError(f"{typ}: cannot serialise: {exc}") from None
+
+    return encode_one
+
+
 def encode(type_name: str, msg: Mapping[str, Any], library: TypeLibrary | None = None) -> bytes:
     """CDR bytes (little endian, with the 4-byte encapsulation header) of a core dict."""
-    codec = _codec(library)
-    typ = _known(codec, type_name)
-    obj = codec.build(typ, msg, typ.rsplit("/", 1)[-1])
-    try:
-        return bytes(codec.store.serialize_cdr(obj, typ, little_endian=True))
-    except (struct.error, OverflowError, TypeError, ValueError) as exc:
-        raise CdrError(f"{typ}: cannot serialise: {exc}") from None
+    return encoder(type_name, library)(msg)
+
+
+def decoder(type_name: str, library: TypeLibrary | None = None
+            ) -> Callable[[bytes | memoryview], dict[str, Any]]:
+    """The decoder of ``type_name``: ``CDR bytes -> msg dict`` (either byte order)."""
+    codecs = _codecs(library)
+    typ = _known(codecs.library, type_name)
+
+    def compiled(order: str) -> Callable[[Any], dict[str, Any]]:
+        fn = codecs.decoders.get((typ, order))
+        if fn is None:
+            fn = codecs.decoders[(typ, order)] = _compile_decoder(codecs.library, typ, order)
+        return fn
+
+    little = compiled("<")
+
+    def decode_one(data: bytes | memoryview) -> dict[str, Any]:
+        try:
+            if data[0] == 0 and data[1] == 1:
+                return little(data)
+            if data[0] == 0 and data[1] == 0:
+                return compiled(">")(data)
+        except (struct.error, IndexError, UnicodeDecodeError, CdrError) as exc:
+            raise CdrError(f"{typ}: cannot deserialise {len(data)} bytes: {exc}") from None
+        head = bytes(data[:4]).hex()
+        raise CdrError(f"{typ}: cannot deserialise {len(data)} bytes: encapsulation {head} "
+                       "is not plain CDR")
+
+    return decode_one
 
 
 def decode(type_name: str, data: bytes | memoryview,
            library: TypeLibrary | None = None) -> dict[str, Any]:
     """The core dict of CDR bytes of ``type_name``."""
-    codec = _codec(library)
-    typ = _known(codec, type_name)
-    try:
-        obj = codec.store.deserialize_cdr(data, typ)
-    except (SerdeError, IndexError, struct.error, ValueError) as exc:
-        raise CdrError(f"{typ}: cannot deserialise {len(data)} bytes: {exc}") from None
-    return codec.to_dict(typ, obj)
+    return decoder(type_name, library)(data)
 
 
 def default_msg(type_name: str, library: TypeLibrary | None = None) -> dict[str, Any]:
     """The dict every field of which holds its default (what an empty dict encodes to)."""
-    codec = _codec(library)
-    typ = _known(codec, type_name)
-    return codec.to_dict(typ, codec.build(typ, {}, typ))
+    codecs = _codecs(library)
+    return codecs.library.template(_known(codecs.library, type_name))
+
+
+# ---- completing a dict (the slow path: defaults, and errors that name the field) ----------
+def _complete(lib: TypeLibrary, typ: str, value: Any, path: str) -> dict[str, Any]:
+    if not isinstance(value, Mapping):
+        raise CdrError(f"{path}: {typ} must be a mapping, got {type(value).__name__}")
+    fields = lib.fields(typ)
+    names = {f.name for f in fields}
+    unknown = sorted(str(k) for k in value if k not in names)
+    if unknown:
+        raise CdrError(f"{path}: {typ} has no field {', '.join(unknown)} "
+                       f"(fields: {', '.join(f.name for f in fields)})")
+    out = {}
+    for f in fields:
+        v = value.get(f.name)
+        where = f"{path}.{f.name}"
+        if v is None:
+            out[f.name] = lib.default(f)
+        elif f.container:
+            if isinstance(v, (str, bytes, Mapping)) or not hasattr(v, "__len__"):
+                raise CdrError(f"{where}: expected a list, got {type(v).__name__}")
+            blank = Field(f.name, f.element, string_bound=f.string_bound)
+            out[f.name] = [lib.default(blank) if e is None else
+                           _complete_element(lib, f, e, f"{where}[{i}]")
+                           for i, e in enumerate(v)]
+        else:
+            out[f.name] = _complete_element(lib, f, v, where)
+    return out
+
+
+def _complete_element(lib: TypeLibrary, f: Field, v: Any, path: str) -> Any:
+    if f.is_time:
+        if isinstance(v, (bool, np.bool_)) or not isinstance(v, (int, np.integer)):
+            raise CdrError(f"{path}: {f.element} is an integer of nanoseconds, got {v!r}")
+        return int(v)
+    if f.is_message:
+        return _complete(lib, f.element, v, path)
+    char = _CHAR.get(f.element, "")
+    if char in _INT_RANGE:
+        lo, hi = _INT_RANGE[char]
+        if isinstance(v, (bool, np.bool_)) or not isinstance(v, (int, np.integer)) \
+                or not lo <= v <= hi:
+            raise CdrError(f"{path}: {f.element} must be an integer in [{lo}, {hi}], "
+                           f"got {v!r}")
+    return v

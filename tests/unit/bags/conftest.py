@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from hybrid_sitl.io.msgdefs import TypeLibrary, default_library
+from hybrid_sitl.messages import TypeLibrary, default_library
 
 REPO_MSGS = Path(__file__).resolve().parents[3] / "hybrid_msgs" / "msg"
 FIXED = ("StepDone", "ValveCommand", "IgniterCommand", "RecoveryCommand", "FlightEvent")

@@ -118,7 +118,12 @@ def test_matches_rosbags_built_message() -> None:
     ({"header": {"stamp": 1.5}}, "integer of nanoseconds"),
     ({"header": 3}, "must be a mapping"),
     ({"bytes_seq": [256]}, "bytes_seq"),
-    ({"u32": -1}, "cannot serialise"),
+    ({"u32": -1}, r"AllKinds.u32: uint32 must be an integer in \[0, 4294967295\], got -1"),
+    ({"i8": 1.5}, r"AllKinds.i8: int8 must be an integer"),
+    ({"f32": 1e39}, "cannot serialise"),
+    ({"short_text": "nine char"}, "short_text: string of at most 8"),
+    ({"vectors": [{"x": 1.0, "w": 2.0}]}, r"vectors\[0\]: geometry_msgs/msg/Vector3 has no fi"),
+    ({"words": "abc"}, "words: expected a list"),
 ])
 def test_bad_dicts_are_rejected(library, msg: dict, match: str) -> None:
     with pytest.raises(CdrError, match=match):

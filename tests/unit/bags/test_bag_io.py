@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import io
 import struct
+import time
 import zlib
 from collections import Counter
 from pathlib import Path
@@ -17,18 +18,18 @@ from mcap.records import Chunk
 from mcap.stream_reader import StreamReader
 from rosbags.highlevel import AnyReader
 
-from hybrid_sitl.io import msgdefs
-from hybrid_sitl.io.bag_recover import verify
+from hybrid_sitl import messages
 from hybrid_sitl.io.bags import (
     BagError,
     BagWriter,
     QosProfile,
     bag_info,
-    contract_topics,
     format_info,
     read_bag,
     read_raw,
+    verify,
 )
+from hybrid_sitl.io.bags.definitions import definition
 from hybrid_sitl.models.errors import ParameterError
 
 STORAGES = ("mcap", "sqlite3")
@@ -120,9 +121,9 @@ def test_reading_uses_embedded_definitions_only(bag, tmp_path: Path,
     path, _ = bag
     empty = tmp_path / "no_msgs"
     empty.mkdir()
-    monkeypatch.setenv(msgdefs.MSG_DIR_ENV, str(empty))
-    monkeypatch.setattr(msgdefs, "_share_prefixes", list)
-    assert not msgdefs.default_library().knows("hybrid_msgs/msg/StepDone")
+    monkeypatch.setenv(messages.MSG_DIR_ENV, str(empty))
+    monkeypatch.setattr(messages, "_share_prefixes", list)
+    assert not messages.default_library().knows("hybrid_msgs/msg/StepDone")
     steps = [r.msg["step"] for r in read_bag(path, topics=["/sim/step_done"])]
     assert steps == list(range(STEPS))
     events = [r.msg for r in read_bag(path, topics=["/fc/events"])]
@@ -202,7 +203,7 @@ def test_metadata_yaml(bag, storage: str, library) -> None:
         tm = entry["topic_metadata"]
         assert entry["message_count"] == counts[topic]
         assert tm["type"] == TOPICS[topic] and tm["serialization_format"] == "cdr"
-        assert tm["type_description_hash"] == library.definition(TOPICS[topic]).type_hash
+        assert tm["type_description_hash"] == definition(library, TOPICS[topic]).type_hash
         [qos] = tm["offered_qos_profiles"]
         assert (qos["reliability"], qos["history"], qos["depth"]) == ("reliable", "keep_last", 10)
 
@@ -219,8 +220,8 @@ def test_mcap_channels_carry_rosbag2_metadata(tmp_path: Path, library) -> None:
     schemas = {s.id: s for s in summary.schemas.values()}
     for ch in summary.channels.values():
         assert schemas[ch.schema_id].name == TOPICS[ch.topic]
-        assert schemas[ch.schema_id].data.decode() == library.definition(TOPICS[ch.topic]).text
-        assert ch.metadata["topic_type_hash"] == library.definition(TOPICS[ch.topic]).type_hash
+        assert schemas[ch.schema_id].data.decode() == definition(library, TOPICS[ch.topic]).text
+        assert ch.metadata["topic_type_hash"] == definition(library, TOPICS[ch.topic]).type_hash
         [qos] = yaml.safe_load(ch.metadata["offered_qos_profiles"])
         want = ("best_effort", 5) if ch.topic == "/sensors/imu" else ("reliable", 10)
         assert (qos["reliability"], qos["depth"]) == want
@@ -279,20 +280,28 @@ def test_count_mismatch_is_detected(bag) -> None:
         f"/clock: metadata.yaml says {STEPS + 1} messages, storage holds {STEPS}",)
 
 
-def test_info_and_format(bag, storage: str) -> None:
+def test_info_and_format(bag, storage: str, monkeypatch: pytest.MonkeyPatch) -> None:
+    """The layout of rosbag2 Jazzy's format_bag_meta_data (rosbag2_py/src/rosbag2_py/
+    format_bag_metadata.cpp): labels padded to 19 columns, local time, bag size = every file
+    of the bag directory (rcutils_calculate_directory_size), then the service lines."""
+    monkeypatch.setenv("TZ", "UTC")
+    time.tzset()
     path, msgs = bag
     info = bag_info(path)
     name = f"run_0.{'mcap' if storage == 'mcap' else 'db3'}"
-    size = (path / name).stat().st_size
+    size = (path / name).stat().st_size + (path / "metadata.yaml").stat().st_size
     assert info.files == (name,) and info.bag_size_bytes == size
     assert info.storage_id == storage and info.ros_distro == "jazzy"
     assert (info.start_ns, info.end_ns) == (0, (STEPS - 1) * STEP_NS)
     assert info.message_count == len(msgs)
     assert info.topic("/sensors/imu").message_count == STEPS // 4
+    with pytest.raises(BagError, match="no topic /nope"):
+        info.topic("/nope")
     text = format_info(info)
     kib = f"{size / 1024:.1f} KiB"
-    lines = text.splitlines()
-    assert lines[1:10] == [
+    lines = text.split("\n")
+    assert lines[:10] == [
+        "",
         f"Files:             {name}",
         f"Bag size:          {kib}",
         f"Storage id:        {storage}",
@@ -306,6 +315,8 @@ def test_info_and_format(bag, storage: str) -> None:
     ]
     assert ("                   Topic: /fc/recovery_cmd | Type: hybrid_msgs/msg/RecoveryCommand"
             " | Count: 1 | Serialization Format: cdr") in lines
+    assert len(lines) == 10 + len(TOPICS) - 1 + 2
+    assert lines[-2:] == ["Service:           0", "Service information: "]
 
 
 def test_read_raw_gives_cdr_bytes(bag, library) -> None:
@@ -348,13 +359,6 @@ def test_writer_errors(tmp_path: Path, storage: str, library) -> None:
     assert bag_info(tmp_path / "b").message_count == 0
 
 
-def test_contract_topics_all_known_types_or_pending(library) -> None:
-    topics = contract_topics()
-    assert topics["/clock"] == "rosgraph_msgs/msg/Clock"
-    assert topics["/vehicle/odom"] == "nav_msgs/msg/Odometry"
-    assert len(topics) == 20
-
-
 def test_exception_in_with_block_still_finalises(tmp_path: Path, storage: str,
                                                  library) -> None:
     path = tmp_path / "b"
@@ -368,7 +372,7 @@ def test_exception_in_with_block_still_finalises(tmp_path: Path, storage: str,
 
 
 def test_per_step_problems(bag) -> None:
-    from hybrid_sitl.io.bags import RawRecord, per_step_problems
+    from hybrid_sitl.io.bags.reader import RawRecord, per_step_problems
     path, _ = bag
     assert per_step_problems(read_raw(path), PER_STEP, STEP_NS) == []
     assert per_step_problems(read_raw(path), PER_STEP, STEP_NS, n_steps=STEPS + 2) == [

@@ -13,8 +13,9 @@ from pathlib import Path
 
 import pytest
 
-from hybrid_sitl.io.bag_recover import format_recover_report, recover, verify
-from hybrid_sitl.io.bags import BagError, BagWriter, bag_info, read_bag
+from hybrid_sitl.io.bags import BagError, BagWriter, bag_info, read_bag, verify
+from hybrid_sitl.io.bags.definitions import definition
+from hybrid_sitl.io.bags.recover import format_recover_report, recover
 
 NODES = Path(__file__).resolve().parents[3] / "nodes"
 TOPICS = {"/clock": "rosgraph_msgs/msg/Clock", "/sim/step_done": "hybrid_msgs/msg/StepDone"}
@@ -63,7 +64,7 @@ def test_unflushed_chunk_is_lost_flushed_ones_recovered(tmp_path: Path, library)
     info = bag_info(killed)
     assert (info.message_count, info.start_ns, info.end_ns) == (160, 0, 79 * STEP_NS)
     assert info.topic("/sim/step_done").type_description_hash == \
-        library.definition("hybrid_msgs/msg/StepDone").type_hash
+        definition(library, "hybrid_msgs/msg/StepDone").type_hash
     assert (killed / "killed_0.mcap.unrecovered").is_file()
     assert "messages recovered: 160" in format_recover_report(report)
     assert recover(killed).action == "none"       # idempotent
@@ -124,10 +125,8 @@ def test_complete_mcap_without_metadata_gets_metadata_only(tmp_path: Path, libra
 
 CHILD = textwrap.dedent("""
     import sys, time
-    from hybrid_sitl.io.bags import BagWriter, exit_on_sigterm
+    from hybrid_sitl.io.bags import BagWriter, finalise_on_signals
     path, storage, mode = sys.argv[1:4]
-    if mode == "term":
-        exit_on_sigterm()
     topics = {"/clock": "rosgraph_msgs/msg/Clock",
               "/sim/step_done": "hybrid_msgs/msg/StepDone"}
     def steps(w, a, b):
@@ -137,6 +136,8 @@ CHILD = textwrap.dedent("""
             w.write_msg("/sim/step_done", t, {"header": {"stamp": t}, "step": k})
     with BagWriter(path, storage, topics, chunk_size_bytes=1 << 30,
                    chunk_interval_s=1e9) as w:
+        if mode in ("int", "term"):
+            finalise_on_signals(w)
         steps(w, 0, 100)
         w.flush()
         steps(w, 100, 120)
@@ -181,7 +182,7 @@ def test_sigkill_then_recover(tmp_path: Path, msg_dir: Path, storage: str) -> No
 def test_ctrl_c_and_sigterm_finalise(tmp_path: Path, msg_dir: Path, mode: str,
                                      sig: signal.Signals, rc: int) -> None:
     """Python ends a KeyboardInterrupt by re-raising SIGINT (rc -2), after the with block
-    closed the bag; SIGTERM with exit_on_sigterm() exits 143 the same way."""
+    closed the bag; SIGTERM with finalise_on_signals() exits 143 the same way."""
     bag, code = run_child(tmp_path, msg_dir, "mcap", mode, sig)
     assert code == rc
     info = bag_info(bag)                          # metadata.yaml written by close()

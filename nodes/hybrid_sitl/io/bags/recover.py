@@ -1,20 +1,19 @@
-"""Check a bag (:func:`verify`) and repair one whose recorder died before
-:meth:`~hybrid_sitl.io.bags.BagWriter.close` (SIGKILL, power loss): :func:`recover`.
+"""Repair a bag whose recorder died before :meth:`~hybrid_sitl.io.bags.writer.BagWriter.close`
+(SIGKILL, power loss): :func:`recover`.
 
 MCAP: the file then ends somewhere after its last flushed chunk, with no summary, no footer
 and no ``metadata.yaml``. :func:`recover` walks the records from the start, keeps every
-complete chunk whose CRC checks (and any schema, channel or message record outside chunks),
-stops at the first incomplete or unintelligible record, rewrites a clean MCAP (same
-schemas, channels with their QoS and type-hash metadata, messages in file order) and writes
-``metadata.yaml``. The original file is kept beside it as ``<file>.unrecovered``.
+complete chunk whose CRC checks (and any schema, channel, message or ``custom_data``
+metadata record outside chunks), stops at the first incomplete or unintelligible record,
+rewrites a clean MCAP (same schemas, channels with their QoS and type-hash metadata,
+messages in file order, the custom data) and writes ``metadata.yaml``. The original file is
+kept beside it as ``<file>.unrecovered``.
 
 sqlite3: committed rows survive a kill (the writer commits every ``chunk_interval_s``);
-:func:`recover` names the file as rosbag2 does and rebuilds ``metadata.yaml`` from the
-``topics`` and ``messages`` tables.
-
-:func:`verify` reads an MCAP record by record: every chunk's CRC (a chunk without one is a
-problem too), the data-section and summary CRCs, the statistics count, and for both
-storages the per-topic counts against ``metadata.yaml``.
+:func:`recover` names the file as rosbag2 does (bags written by rosbags' writer are called
+``<bag>.db3``), lets sqlite roll back an interrupted transaction and rebuilds
+``metadata.yaml`` from the ``topics`` and ``messages`` tables and the stored metadata's
+custom data.
 """
 
 from __future__ import annotations
@@ -22,33 +21,31 @@ from __future__ import annotations
 import io
 import sqlite3
 import struct
-import zlib
 from collections import Counter
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import yaml
 from mcap.data_stream import ReadDataStream
 from mcap.opcode import Opcode
-from mcap.records import Channel, Chunk, Footer, Header, Message, Schema, Statistics
-from mcap.stream_reader import StreamReader, breakup_chunk
+from mcap.records import Channel, Chunk, Header, Message, Metadata, Schema
+from mcap.stream_reader import breakup_chunk
 
-from hybrid_sitl.io.bags import (
-    CORRUPT_DATA_ERRORS,
+from hybrid_sitl.io.bags.errors import CORRUPT_DATA_ERRORS, BagError
+from hybrid_sitl.io.bags.metadata import (
     METADATA_FILE,
-    BagError,
-    McapSink,
     TopicInfo,
-    bag_info,
     dump_yaml,
     metadata_dict,
-    sqlite_store_metadata,
     storage_file_name,
-    storage_files,
     write_metadata,
 )
+from hybrid_sitl.io.bags.storage_mcap import CUSTOM_DATA_RECORD, McapSink
+from hybrid_sitl.io.bags.storage_sqlite3 import stored_metadata
+from hybrid_sitl.io.bags.verify import verify
 
-__all__ = ["RecoverReport", "VerifyReport", "format_recover_report", "recover", "verify"]
+__all__ = ["RecoverReport", "format_recover_report", "recover"]
 
 _MAGIC = b"\x89MCAP0\r\n"
 BACKUP_SUFFIX = ".unrecovered"
@@ -74,6 +71,7 @@ class _Scan:
     schemas: dict[int, Schema] = field(default_factory=dict)
     channels: dict[int, Channel] = field(default_factory=dict)
     messages: list[Message] = field(default_factory=list)
+    custom: dict[str, str] = field(default_factory=dict)
     chunks: int = 0
     crcless: int = 0             # chunks written without a CRC (rosbags does that)
     complete: bool = False       # DataEnd seen: the data section was finished
@@ -87,6 +85,8 @@ def _scan_mcap(data: bytes) -> _Scan:
     if not data.startswith(_MAGIC):
         raise BagError("not an MCAP file (bad magic)")
     pos = scan.good_end = len(_MAGIC)
+    readers = {Opcode.SCHEMA: Schema.read, Opcode.CHANNEL: Channel.read,
+               Opcode.METADATA: Metadata.read}
     while pos + 9 <= len(data):
         opcode = data[pos]
         (length,) = struct.unpack_from("<Q", data, pos + 1)
@@ -103,9 +103,10 @@ def _scan_mcap(data: bytes) -> _Scan:
                 for rec in records:
                     _take(scan, rec)
                 scan.chunks += 1
-            elif opcode in (Opcode.SCHEMA, Opcode.CHANNEL, Opcode.MESSAGE):
-                reader = {Opcode.SCHEMA: Schema.read, Opcode.CHANNEL: Channel.read}.get(opcode)
-                _take(scan, reader(body) if reader else Message.read(body, length))
+            elif opcode in readers:
+                _take(scan, readers[opcode](body))
+            elif opcode == Opcode.MESSAGE:
+                _take(scan, Message.read(body, length))
             elif opcode == Opcode.HEADER:
                 Header.read(body)
             elif opcode == Opcode.DATA_END:
@@ -131,101 +132,8 @@ def _take(scan: _Scan, rec: object) -> None:
         scan.channels[rec.id] = rec
     elif isinstance(rec, Message):
         scan.messages.append(rec)
-
-
-@dataclass(frozen=True, slots=True)
-class VerifyReport:
-    """Result of :func:`verify`: ``ok`` is True when ``problems`` is empty."""
-
-    path: Path
-    chunks: int
-    messages: int
-    counts: dict[str, int] = field(default_factory=dict)
-    problems: tuple[str, ...] = ()
-
-    @property
-    def ok(self) -> bool:
-        """No CRC failure and every count matches the metadata."""
-        return not self.problems
-
-
-def mcap_summary_crc_ok(data: bytes) -> bool | None:
-    """Check the footer's summary CRC of a whole MCAP file; None if it has none."""
-    footer_at = len(data) - 8 - (1 + 8 + 20)
-    footer = Footer.read(ReadDataStream(io.BytesIO(data[footer_at + 9:footer_at + 29])))
-    if footer.summary_crc == 0:
-        return None
-    start = footer.summary_start or footer_at
-    return zlib.crc32(data[start:footer_at + 1 + 8 + 16]) == footer.summary_crc
-
-
-def _verify_mcap(file: Path) -> tuple[int, Counter[str], list[str]]:
-    problems: list[str] = []
-    chunks = 0
-    counts: Counter[str] = Counter()
-    channels: dict[int, str] = {}
-    stats: Statistics | None = None
-    data = file.read_bytes()
-    try:
-        for rec in StreamReader(io.BytesIO(data), emit_chunks=True, validate_crcs=True).records:
-            if isinstance(rec, Chunk):
-                chunks += 1
-                if rec.uncompressed_crc == 0:
-                    problems.append(f"{file.name}: chunk {chunks} has no CRC")
-                try:
-                    inner = breakup_chunk(rec, validate_crc=True)
-                except CORRUPT_DATA_ERRORS as exc:
-                    problems.append(f"{file.name}: chunk {chunks}: {exc}")
-                    continue
-                for item in inner:
-                    if isinstance(item, Channel):
-                        channels[item.id] = item.topic
-                    elif isinstance(item, Message):
-                        counts[channels.get(item.channel_id, f"#{item.channel_id}")] += 1
-            elif isinstance(rec, Channel):
-                channels[rec.id] = rec.topic
-            elif isinstance(rec, Statistics):
-                stats = rec
-    except CORRUPT_DATA_ERRORS as exc:
-        problems.append(f"{file.name}: {type(exc).__name__}: {exc}")
-        return chunks, counts, problems
-    if mcap_summary_crc_ok(data) is False:
-        problems.append(f"{file.name}: summary CRC mismatch")
-    if stats is not None and stats.message_count != sum(counts.values()):
-        problems.append(f"{file.name}: statistics say {stats.message_count} messages, "
-                        f"chunks hold {sum(counts.values())}")
-    return chunks, counts, problems
-
-
-def verify(path: str | Path) -> VerifyReport:
-    """Check every chunk CRC (and the data and summary CRCs) of an MCAP bag, or the
-    integrity of a sqlite3 bag, and the per-topic counts against ``metadata.yaml``."""
-    bag = Path(path)
-    storage, files = storage_files(bag)
-    problems: list[str] = []
-    chunks = 0
-    counts: Counter[str] = Counter()
-    if storage == "mcap":
-        for file in files:
-            n, c, p = _verify_mcap(file)
-            chunks, problems = chunks + n, problems + p
-            counts.update(c)
-    else:
-        with sqlite3.connect(f"file:{files[0]}?mode=ro", uri=True) as conn:
-            check = conn.execute("PRAGMA integrity_check").fetchone()[0]
-            rows = conn.execute("SELECT t.name, COUNT(m.id) FROM topics t LEFT JOIN messages m "
-                                "ON m.topic_id = t.id GROUP BY t.id").fetchall()
-        conn.close()
-        if check != "ok":
-            problems.append(f"{files[0].name}: sqlite integrity check: {check}")
-        counts.update({str(name): int(n) for name, n in rows if n})
-    if bag.is_dir():
-        meta_counts = {t.name: t.message_count for t in bag_info(bag).topics}
-        for name in sorted(set(meta_counts) | set(counts)):
-            if meta_counts.get(name, 0) != counts.get(name, 0):
-                problems.append(f"{name}: metadata.yaml says {meta_counts.get(name, 0)} "
-                                f"messages, storage holds {counts.get(name, 0)}")
-    return VerifyReport(bag, chunks, sum(counts.values()), dict(counts), tuple(problems))
+    elif isinstance(rec, Metadata) and rec.name == CUSTOM_DATA_RECORD:
+        scan.custom.update(rec.metadata)
 
 
 def _find_storage(bag: Path) -> tuple[str, Path]:
@@ -242,12 +150,16 @@ def _find_storage(bag: Path) -> tuple[str, Path]:
     return ("mcap" if file.suffix == ".mcap" else "sqlite3"), file
 
 
-def _qos_list(text: str) -> list:
+def _yaml(text: str) -> Any:
     try:
-        value = yaml.safe_load(text) if text else []
+        return yaml.safe_load(text) if text else None
     except yaml.YAMLError:
-        return []
-    return value if isinstance(value, list) else []
+        return None
+
+
+def _qos(text: str) -> tuple[dict[str, Any], ...]:
+    value = _yaml(text)
+    return tuple(q for q in value if isinstance(q, dict)) if isinstance(value, list) else ()
 
 
 def _recover_mcap(bag: Path, file: Path) -> RecoverReport:
@@ -266,22 +178,22 @@ def _recover_mcap(bag: Path, file: Path) -> RecoverReport:
             orphans += 1
     if orphans:
         scan.problems.append(f"{orphans} messages of unknown channels dropped")
-    topics, qos = [], {}
+    topics = []
     for c in scan.channels.values():
         schema = scan.schemas.get(c.schema_id)
         topics.append(TopicInfo(c.topic, schema.name if schema else "", counts[c.topic],
-                                c.message_encoding, c.metadata.get("topic_type_hash", "")))
-        qos[c.topic] = _qos_list(c.metadata.get("offered_qos_profiles", ""))
+                                c.message_encoding, c.metadata.get("topic_type_hash", ""),
+                                _qos(c.metadata.get("offered_qos_profiles", ""))))
     times = [m.log_time for m in scan.messages if m.channel_id in scan.channels]
     meta = metadata_dict("mcap", target.name, topics, min(times, default=0),
-                         max(times, default=0), qos)
+                         max(times, default=0), scan.custom)
     rewrite = (not scan.complete or bool(scan.problems) or scan.crcless > 0
                or file != target)
     if rewrite:
         tmp = target.with_name(target.name + ".tmp")
         tmp.unlink(missing_ok=True)
-        sink = McapSink(tmp, chunk_size_bytes=1 << 20, chunk_interval_s=1e9,
-                        library_id="hybrid_sitl recover")
+        sink = McapSink(tmp, chunk_size_bytes=1 << 20, library_id="hybrid_sitl recover",
+                        custom_data=scan.custom)
         schema_ids = {sid: sink.schema(s.name, s.data.decode()) for sid, s in
                       scan.schemas.items()}
         channel_ids = {cid: sink.channel(c.topic, schema_ids.get(c.schema_id, 0), c.metadata)
@@ -306,18 +218,29 @@ def _recover_sqlite(bag: Path, file: Path) -> RecoverReport:
             if side.exists():
                 side.replace(target.with_name(target.name + suffix))
         file.replace(target)
-    with sqlite3.connect(target) as conn:  # opening rolls back an interrupted transaction
-        rows = conn.execute(
-            "SELECT t.name, t.type, t.serialization_format, t.offered_qos_profiles, "
-            "t.type_description_hash, COUNT(m.id) FROM topics t LEFT JOIN messages m "
-            "ON m.topic_id = t.id GROUP BY t.id ORDER BY t.id").fetchall()
-        first, last = conn.execute("SELECT MIN(timestamp), MAX(timestamp) FROM messages"
-                                   ).fetchone()
+    try:
+        with sqlite3.connect(target) as conn:  # opening rolls back an interrupted transaction
+            rows = conn.execute(
+                "SELECT t.name, t.type, t.serialization_format, t.offered_qos_profiles, "
+                "t.type_description_hash, COUNT(m.id) FROM topics t LEFT JOIN messages m "
+                "ON m.topic_id = t.id GROUP BY t.id ORDER BY t.id").fetchall()
+            first, last = conn.execute("SELECT MIN(timestamp), MAX(timestamp) FROM messages"
+                                       ).fetchone()
+        conn.close()
+    except sqlite3.DatabaseError as exc:
+        raise BagError(f"{target}: not a rosbag2 sqlite3 database ({exc})") from None
+    topics = [TopicInfo(str(n), str(t), int(c), str(f), str(h), _qos(str(q)))
+              for n, t, f, q, h, c in rows]
+    stored = _yaml(stored_metadata(target))
+    custom = stored.get("custom_data") if isinstance(stored, dict) else None
+    meta = metadata_dict("sqlite3", target.name, topics, int(first or 0), int(last or 0),
+                         custom if isinstance(custom, dict) else None)
+    text = dump_yaml(dict(meta["rosbag2_bagfile_information"])).strip()
+    with sqlite3.connect(target) as conn:
+        conn.execute("DELETE FROM metadata")
+        conn.execute("INSERT INTO metadata(metadata_version, metadata) VALUES(?, ?)",
+                     (meta["rosbag2_bagfile_information"]["version"], text))
     conn.close()
-    topics = [TopicInfo(str(n), str(t), int(c), str(f), str(h)) for n, t, f, _, h, c in rows]
-    qos = {str(n): _qos_list(str(q)) for n, _, _, q, _, _ in rows}
-    meta = metadata_dict("sqlite3", target.name, topics, int(first or 0), int(last or 0), qos)
-    sqlite_store_metadata(target, meta)
     write_metadata(bag, meta)
     counts = {t.name: t.message_count for t in topics}
     return RecoverReport(bag, "sqlite3", "metadata", sum(counts.values()), 0, 0, counts)
@@ -326,8 +249,8 @@ def _recover_sqlite(bag: Path, file: Path) -> RecoverReport:
 def recover(path: str | Path) -> RecoverReport:
     """Make the bag at ``path`` complete again (see module docstring).
 
-    A bag that already verifies (:func:`hybrid_sitl.io.bags.verify`) is left untouched
-    (action ``"none"``).
+    A bag that already verifies (:func:`hybrid_sitl.io.bags.verify.verify`) is left
+    untouched (action ``"none"``).
     """
     bag = Path(path)
     if not bag.is_dir():
