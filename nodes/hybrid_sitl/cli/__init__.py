@@ -3,7 +3,8 @@
     hybrid-sitl run SCENARIO [options]          fly a scenario (ROS graph or batch engine)
     hybrid-sitl validate [CASE ...]             the papers' cases against their tables
     hybrid-sitl launch-file SCENARIO            the run as a ROS 2 YAML launch file
-    hybrid-sitl bag info|verify|recover PATH    bag tools
+    hybrid-sitl bag info|verify|recover|export BAG   bag tools
+    hybrid-sitl report BAG --out DIR            figures and index.html of a run
 
 Each command lives in its own module of this package and registers its parser in
 :data:`COMMANDS`. Exit codes: :mod:`hybrid_sitl.exit_codes`.
@@ -21,7 +22,7 @@ from hybrid_sitl import exit_codes
 from hybrid_sitl.params import ScenarioError
 
 # Modules of this package with ``register(subparsers)``; each sets ``func`` on its parser.
-COMMANDS = ("run", "validate", "launch_file", "bag")
+COMMANDS = ("run", "validate", "launch_file", "bag", "report")
 
 
 def parser() -> argparse.ArgumentParser:

@@ -91,14 +91,19 @@ def _run_batch(scen: Any, args: argparse.Namespace, bag: Path) -> dict[str, Any]
     from hybrid_sitl.engine.batch import run_batch
     from hybrid_sitl.engine.graph_plan import plan
     from hybrid_sitl.io.bags import BagWriter
+    from hybrid_sitl.io.bags.metadata import run_custom_data
 
     progress = _progress_printer()
     result = run_batch(scen.data, seed=args.seed, t_end_s=args.t_end, nodes=scen.nodes,
                        scenario_name=scen.name, progress=progress)
     progress(None)
-    with BagWriter(bag, storage=args.storage, topics=plan(scen.data, scen.nodes)["topics"]) as w:
-        for rec in result.records:
-            w.write_msg(rec.topic, rec.t_ns, rec.msg)
+    if not args.no_record:   # the bag carries the scenario text and the command line
+        custom = run_custom_data(scen.path, "batch", scen.run.seed,
+                                 ["hybrid-sitl", *sys.argv[1:]])
+        with BagWriter(bag, storage=args.storage, topics=plan(scen.data, scen.nodes)["topics"],
+                       custom_data=custom) as w:
+            for rec in result.records:
+                w.write_msg(rec.topic, rec.t_ns, rec.msg)
     return result.summary
 
 

@@ -29,88 +29,27 @@ from matplotlib.figure import Figure
 
 from hybrid_sitl import topics
 from hybrid_sitl.engine.record import Record
-from hybrid_sitl.timebase import ns_to_s
+from hybrid_sitl.io.plot_common import (
+    FLIGHT_EVENTS,
+    PA_PER_BAR,
+    STATIC_EVENTS,
+    burn_window_s,
+    fc_events,
+    mark_events,
+    series,
+    stamp_s,
+)
 
 __all__ = ["run_plot", "series", "fc_events", "burn_window_s"]
-
-# Events worth a line on the plot (the FC publishes more, e.g. ARMED, VALVE_OPENED).
-FLIGHT_EVENTS = ("IGNITION", "LAUNCH_DETECTED", "BURNOUT", "APOGEE", "DROGUE_DEPLOYED",
-                 "MAIN_DEPLOYED", "LANDED", "ABORT")
-STATIC_EVENTS = ("VALVE_OPENED", "IGNITION", "BURNOUT", "VALVE_CLOSED", "ABORT")
-_PA_PER_BAR = 1.0e5
-
-
-def _stamp_s(record: Record) -> float:
-    hdr = record.msg.get("header")
-    if isinstance(hdr, dict) and "stamp" in hdr:
-        return ns_to_s(int(hdr["stamp"]))
-    return ns_to_s(int(record.t_ns))
-
-
-def series(records: Sequence[Record], topic: str, field: str) -> tuple[np.ndarray, np.ndarray]:
-    """(time [s], value) of a numeric ``field`` on ``topic`` (dotted path for nested)."""
-    ts, ys = [], []
-    keys = field.split(".")
-    for r in records:
-        if r.topic != topic:
-            continue
-        v: Any = r.msg
-        for k in keys:
-            v = v.get(k) if isinstance(v, dict) else None
-        if v is None:
-            continue
-        ts.append(_stamp_s(r))
-        ys.append(float(v))
-    return np.asarray(ts, float), np.asarray(ys, float)
-
 
 def _speed(records: Sequence[Record]) -> tuple[np.ndarray, np.ndarray]:
     ts, vs = [], []
     for r in records:
         if r.topic == topics.ODOM:
             lin = r.msg["twist"]["twist"]["linear"]
-            ts.append(_stamp_s(r))
+            ts.append(stamp_s(r))
             vs.append(math.sqrt(lin["x"] ** 2 + lin["y"] ** 2 + lin["z"] ** 2))
     return np.asarray(ts, float), np.asarray(vs, float)
-
-
-def fc_events(records: Sequence[Record], names: Sequence[str]) -> list[tuple[float, str]]:
-    """(time [s], name) of the ``/fc/events`` whose name is in ``names``, in time order."""
-    out = [(_stamp_s(r), str(r.msg["name"])) for r in records
-           if r.topic == topics.FC_EVENTS and str(r.msg["name"]) in names]
-    return sorted(out, key=lambda e: e[0])
-
-
-def burn_window_s(t_s: np.ndarray, thrust_n: np.ndarray) -> tuple[float, float] | None:
-    """The span where thrust exceeds 1 % of its peak, widened by 15 % of it (+0.3 s) each
-    side; None without thrust."""
-    if len(t_s) == 0 or float(np.max(thrust_n)) <= 0.0:
-        return None
-    on = np.nonzero(thrust_n > 0.01 * float(np.max(thrust_n)))[0]
-    t0, t1 = float(t_s[on[0]]), float(t_s[on[-1]])
-    pad = 0.15 * (t1 - t0) + 0.3
-    return max(float(t_s[0]), t0 - pad), min(float(t_s[-1]), t1 + pad)
-
-
-def _group(events: list[tuple[float, str]], span_s: float) -> list[tuple[float, str]]:
-    """Merge events closer than 1.5 % of the span into one label at the first's time."""
-    groups: list[tuple[float, str]] = []
-    for t, name in events:
-        if groups and t - groups[-1][0] < 0.015 * span_s:
-            groups[-1] = (groups[-1][0], f"{groups[-1][1]} / {name}")
-        else:
-            groups.append((t, name))
-    return groups
-
-
-def _mark(ax: Any, events: list[tuple[float, str]], lo: float, hi: float,
-          label: bool) -> None:
-    span = max(hi - lo, 1e-9)
-    for t, text in _group([e for e in events if lo <= e[0] <= hi], span):
-        ax.axvline(t, color="0.35", linestyle="--", linewidth=0.8, zorder=1)
-        if label:
-            ax.text(t, 0.98, f" {text}", transform=ax.get_xaxis_transform(), rotation=90,
-                    va="top", ha="right", fontsize=7, color="0.2")
 
 
 def _fmt(value: Any, unit: str, fmt: str = ".0f") -> str:
@@ -140,7 +79,7 @@ def _flight(fig: Figure, records: Sequence[Record], summary: dict[str, Any]) -> 
                     alpha=0.85, label="flight computer estimate")
     ax_alt.set_ylabel("altitude above pad [m]")
     ax_alt.legend(loc="upper right", fontsize=8)
-    _mark(ax_alt, events, lo, hi, label=True)
+    mark_events(ax_alt, events, lo, hi, label=True)
 
     ax_spd.plot(t_v, speed, color="tab:blue", linewidth=1.2, label="true speed |v|")
     if len(t_fc):
@@ -151,19 +90,19 @@ def _flight(fig: Figure, records: Sequence[Record], summary: dict[str, Any]) -> 
     ax_spd.set_xlabel("sim time [s]")
     ax_spd.legend(loc="upper right", fontsize=8)
     ax_spd.set_xlim(lo, hi)
-    _mark(ax_spd, events, lo, hi, label=False)
+    mark_events(ax_spd, events, lo, hi, label=False)
 
     window = burn_window_s(t_m, thrust)
     ax_thr.plot(t_m, thrust, color="tab:red", linewidth=1.2)
     ax_thr.set_ylabel("thrust [N]")
     ax_thr.set_xlabel("sim time [s] (burn)")
-    ax_pc.plot(t_m, pc / _PA_PER_BAR, color="tab:purple", linewidth=1.2)
+    ax_pc.plot(t_m, pc / PA_PER_BAR, color="tab:purple", linewidth=1.2)
     ax_pc.set_ylabel("chamber pressure [bar]")
     ax_pc.set_xlabel("sim time [s] (burn)")
     if window is not None:
         ax_thr.set_xlim(*window)
         for ax in (ax_thr, ax_pc):
-            _mark(ax, events, window[0], window[1], label=True)
+            mark_events(ax, events, window[0], window[1], label=True)
     for ax in (ax_alt, ax_spd, ax_thr, ax_pc):
         ax.grid(True, alpha=0.3)
     name = summary.get("scenario") or "run"
@@ -183,8 +122,8 @@ def _static_fire(fig: Figure, records: Sequence[Record], summary: dict[str, Any]
     events = fc_events(records, STATIC_EVENTS)
     axes = fig.subplots(2, 2, sharex=True)
     panels = ((axes[0, 0], t_m, thrust, "thrust [N]", "tab:red"),
-              (axes[0, 1], t_m, pc / _PA_PER_BAR, "chamber pressure [bar]", "tab:purple"),
-              (axes[1, 0], t_f, pt / _PA_PER_BAR, "tank pressure [bar]", "tab:green"),
+              (axes[0, 1], t_m, pc / PA_PER_BAR, "chamber pressure [bar]", "tab:purple"),
+              (axes[1, 0], t_f, pt / PA_PER_BAR, "tank pressure [bar]", "tab:green"),
               (axes[1, 1], t_f, flow, "oxidiser mass flow [kg/s]", "tab:blue"))
     ts = [t for t in (t_m, t_f) if len(t)]
     lo = min(float(t[0]) for t in ts) if ts else 0.0
@@ -193,11 +132,11 @@ def _static_fire(fig: Figure, records: Sequence[Record], summary: dict[str, Any]
         ax.plot(t, y, color=color, linewidth=1.2)
         ax.set_ylabel(label)
         ax.grid(True, alpha=0.3)
-        _mark(ax, events, lo, hi, label=i < 2)
+        mark_events(ax, events, lo, hi, label=i < 2)
         if i >= 2:
             ax.set_xlabel("sim time [s]")
     name = summary.get("scenario") or "run"
-    pc_bar = (summary.get("peak_chamber_pressure_pa") or 0.0) / _PA_PER_BAR
+    pc_bar = (summary.get("peak_chamber_pressure_pa") or 0.0) / PA_PER_BAR
     fig.suptitle(
         f"{name} (static fire): peak thrust {_fmt(summary.get('peak_thrust_n'), 'N')}, "
         f"peak chamber pressure {_fmt(pc_bar, 'bar', '.1f')}, total impulse "

@@ -1,5 +1,6 @@
-"""Fixtures of the bag tests: a message directory of our fixed types plus a test type
-holding every field kind, and the library built from it."""
+"""Fixtures of the bag tests: a message directory of our fixed types plus test types (every
+field kind; the attitude controller's state as the report reads it), the library built from
+it, and a recorded batch run of Phoenix-1A (first 20 s) made with the command line."""
 
 from __future__ import annotations
 
@@ -52,12 +53,38 @@ bool on true
 """
 
 
+# The fields the report's phase plane reads from /acs/state (per axis, radians).
+ACS_STATE_MSG = """\
+# AcsState: test stand-in for the attitude controller's state.
+std_msgs/Header header
+float64[] angle_error_rad      # [rad] attitude error per axis
+float64[] rate_error_rad_s     # [rad/s] rate error per axis
+"""
+REPO = Path(__file__).resolve().parents[3]
+FLIGHT_ARGS = ("--engine", "batch", "--t-end", "20", "--seed", "3", "--no-report")
+
+
+def record_flight(bag: Path, *extra: str) -> int:
+    """``hybrid-sitl run params/phoenix_1a_flight.yaml`` (batch, 20 s) into ``bag``."""
+    from hybrid_sitl.cli import main
+    return main(["run", str(REPO / "params" / "phoenix_1a_flight.yaml"), *FLIGHT_ARGS,
+                 "--record", str(bag), *extra])
+
+
+@pytest.fixture(scope="session")
+def flight_bag(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    bag = tmp_path_factory.mktemp("flight") / "phoenix"
+    assert record_flight(bag) == 0
+    return bag
+
+
 @pytest.fixture(scope="session")
 def msg_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
     out = tmp_path_factory.mktemp("msgs")
     for name in FIXED:
         shutil.copy(REPO_MSGS / f"{name}.msg", out / f"{name}.msg")
     (out / "AllKinds.msg").write_text(ALL_KINDS_MSG)
+    (out / "AcsState.msg").write_text(ACS_STATE_MSG)
     return out
 
 

@@ -15,8 +15,9 @@ size of every file in the bag directory (``rcutils_calculate_directory_size``).
 
 from __future__ import annotations
 
+import shlex
 import time
-from collections.abc import Iterable, Mapping
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
@@ -29,17 +30,29 @@ from hybrid_sitl.timebase import NS_PER_S
 
 __all__ = ["BAG_VERSION", "METADATA_FILE", "RUN_KEYS", "STORAGES", "BagInfo", "QosProfile",
            "TopicInfo", "bag_info", "dump_yaml", "format_info", "load_metadata",
-           "metadata_dict", "storage_file_name", "storage_files", "write_metadata"]
+           "metadata_dict", "run_custom_data", "storage_file_name", "storage_files",
+           "write_metadata"]
 
 STORAGES: tuple[str, ...] = ("mcap", "sqlite3")
 BAG_VERSION = 9
 ROS_DISTRO = "jazzy"
 METADATA_FILE = "metadata.yaml"
 SERIALIZATION = "cdr"
-#: custom_data keys of a run's bag: the scenario file's name and its text, the command
-#: line, the engine and the seed.
+#: custom_data keys of a run's bag: the scenario file's path and its text, the command
+#: line, the engine and the seed (:func:`run_custom_data`).
 RUN_KEYS = ("hybrid_sitl/scenario_file", "hybrid_sitl/scenario_yaml",
             "hybrid_sitl/command_line", "hybrid_sitl/engine", "hybrid_sitl/seed")
+SCENARIO_FILE, SCENARIO_YAML, COMMAND_LINE, ENGINE, SEED = RUN_KEYS
+
+
+def run_custom_data(scenario: str | Path, engine: str, seed: int,
+                    argv: Sequence[str]) -> dict[str, str]:
+    """The ``custom_data`` of a run's bag: the scenario file (path and full text), the
+    command line (``argv`` quoted for a shell), the engine and the seed. Pass it to
+    :class:`~hybrid_sitl.io.bags.writer.BagWriter` (``custom_data=``)."""
+    path = Path(scenario)
+    return {SCENARIO_FILE: str(path), SCENARIO_YAML: path.read_text(),
+            COMMAND_LINE: shlex.join(list(argv)), ENGINE: engine, SEED: str(int(seed))}
 
 
 @dataclass(frozen=True, slots=True)
@@ -182,6 +195,10 @@ def load_metadata(bag: Path) -> dict[str, Any]:
     try:
         data = yaml.safe_load(meta_path.read_text())
         info = dict(data["rosbag2_bagfile_information"])
+    except yaml.MarkedYAMLError as exc:
+        where = f"line {exc.problem_mark.line + 1}: " if exc.problem_mark else ""
+        raise BagError(f"{meta_path}: not a rosbag2 metadata file (YAML error at {where}"
+                       f"{exc.problem})") from None
     except (yaml.YAMLError, KeyError, TypeError, ValueError, UnicodeDecodeError) as exc:
         raise BagError(f"{meta_path}: not a rosbag2 metadata file ({type(exc).__name__}: "
                        f"{exc})") from None

@@ -15,10 +15,11 @@ from hybrid_sitl.io.bags import storage_mcap, storage_sqlite3
 from hybrid_sitl.io.bags.definitions import library_from_schemas
 from hybrid_sitl.io.bags.errors import BagError
 from hybrid_sitl.io.bags.metadata import bag_info, storage_files
-from hybrid_sitl.messages import MsgDefError
+from hybrid_sitl.messages import MsgDefError, TypeLibrary
 from hybrid_sitl.models.errors import require_positive
 
-__all__ = ["RawRecord", "bag_definitions", "per_step_problems", "read_bag", "read_raw"]
+__all__ = ["RawRecord", "bag_definitions", "bag_library", "per_step_problems", "read_bag",
+           "read_raw"]
 
 
 class RawRecord(NamedTuple):
@@ -39,6 +40,14 @@ def bag_definitions(path: str | Path) -> dict[str, str]:
     for file in files:
         out.update(storage_mcap.schemas(file))
     return out
+
+
+def bag_library(path: str | Path) -> TypeLibrary:
+    """A type library built only from the definitions embedded in the bag."""
+    try:
+        return library_from_schemas(bag_definitions(path).items())
+    except MsgDefError as exc:
+        raise BagError(f"{path}: embedded message definitions: {exc}") from None
 
 
 def _check_topics(bag: Path, topics: Iterable[str] | None) -> list[str] | None:
@@ -69,10 +78,7 @@ def read_raw(path: str | Path, topics: Iterable[str] | None = None) -> Iterator[
 def read_bag(path: str | Path, topics: Iterable[str] | None = None) -> Iterator[Record]:
     """Every message as a :class:`~hybrid_sitl.engine.record.Record` with a core dict,
     decoded with the definitions embedded in the bag."""
-    try:
-        library = library_from_schemas(bag_definitions(path).items())
-    except MsgDefError as exc:
-        raise BagError(f"{path}: embedded message definitions: {exc}") from None
+    library = bag_library(path)
     decoders: dict[str, Callable[[Any], dict[str, Any]]] = {}
     for raw in read_raw(path, topics):
         decode = decoders.get(raw.type)
