@@ -9,6 +9,7 @@ import struct
 import subprocess
 import sys
 import textwrap
+import time
 from pathlib import Path
 
 import pytest
@@ -136,12 +137,17 @@ CHILD = textwrap.dedent("""
             w.write_msg("/sim/step_done", t, {"header": {"stamp": t}, "step": k})
     with BagWriter(path, storage, topics, chunk_size_bytes=1 << 30,
                    chunk_interval_s=1e9) as w:
-        if mode in ("int", "term"):
+        if mode in ("int", "term", "busy"):
             finalise_on_signals(w)
         steps(w, 0, 100)
         w.flush()
         steps(w, 100, 120)
         print("ready", flush=True)
+        if mode == "busy":
+            k = 120
+            while True:                   # the signal lands in the middle of writes
+                steps(w, k, k + 1)
+                k += 1
         time.sleep(60)
 """)
 
@@ -238,3 +244,67 @@ def test_rosbags_mcap_without_crcs_is_rewritten_with_crcs(tmp_path: Path) -> Non
     assert (report.action, report.messages_recovered) == ("rewritten", 30)
     assert verify(bag).ok
     assert [r.msg["clock"] for r in read_bag(bag)] == [k * 10**9 for k in range(30)]
+
+
+def test_timer_flushes_an_idle_writer(tmp_path: Path, library) -> None:
+    """Messages written before the writer went idle reach the file within
+    chunk_interval_s, without another write: a kill then loses nothing of them."""
+    w = BagWriter(tmp_path / "idle", "mcap", TOPICS, library=library,
+                  chunk_size_bytes=1 << 30, chunk_interval_s=0.2)
+    write_steps(w, 0, 30)
+    deadline = time.monotonic() + 5.0
+    while time.monotonic() < deadline and (w.path / w.file_name).stat().st_size < 2000:
+        time.sleep(0.05)
+    killed = tmp_path / "killed"
+    snapshot(w.path / w.file_name, killed)
+    w.close()
+    assert recover(killed).messages_recovered == 60
+    assert steps_in(killed) == list(range(30))
+
+
+@pytest.mark.parametrize("storage", ["mcap", "sqlite3"])
+def test_close_from_inside_a_write_waits_for_it(tmp_path: Path, library, storage: str) -> None:
+    """A signal handler that closes the bag while this thread is inside a write: the write
+    completes, then the bag is finalised; close_then_raise raises only after that."""
+    w = BagWriter(tmp_path / "b", storage, TOPICS, library=library)
+    write_steps(w, 0, 10)
+    sink_message = w._sink.message
+    calls = []
+
+    def interrupted(channel: int, t_ns: int, data: bytes) -> None:
+        calls.append(w.close())                  # what a signal handler would do here
+        sink_message(channel, t_ns, data)        # the interrupted write goes on
+        assert not w.closed
+
+    w._sink.message = interrupted
+    w.write_msg("/clock", 10 * STEP_NS, {"clock": 10 * STEP_NS})
+    assert calls == [False] and w.closed
+    info = bag_info(w.path)
+    assert info.message_count == 21 and verify(w.path).ok
+    with pytest.raises(BagError, match="closed"):
+        w.write_msg("/clock", 0, {"clock": 0})
+
+    w2 = BagWriter(tmp_path / "c", storage, TOPICS, library=library)
+    inner = w2._sink.message
+
+    def interrupted_then_raise(channel: int, t_ns: int, data: bytes) -> None:
+        w2.close_then_raise(KeyboardInterrupt())
+        inner(channel, t_ns, data)
+
+    w2._sink.message = interrupted_then_raise
+    with pytest.raises(KeyboardInterrupt):
+        w2.write_msg("/clock", 0, {"clock": 0})
+    assert w2.closed and bag_info(w2.path).message_count == 1 and verify(w2.path).ok
+
+
+def test_sigterm_while_writing_finalises_a_valid_bag(tmp_path: Path, msg_dir: Path) -> None:
+    """SIGTERM lands while the recorder writes as fast as it can: the handler waits for the
+    write in progress, finalises the bag and exits 143; every count matches."""
+    bag, code = run_child(tmp_path, msg_dir, "mcap", "busy", signal.SIGTERM)
+    assert code == 128 + 15
+    report = verify(bag)
+    assert report.ok, report.problems
+    steps = steps_in(bag)
+    assert steps == list(range(len(steps))) and len(steps) >= 120
+    n = bag_info(bag).message_count
+    assert n == report.messages and n - 2 * len(steps) in (0, 1)   # /clock, then step_done

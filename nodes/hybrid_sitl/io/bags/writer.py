@@ -8,8 +8,12 @@ is thread-safe (one lock) and safe to close from a signal handler or a shutdown 
   ``hybrid-sitl bag recover`` keeps everything written up to about that long before;
 - :meth:`BagWriter.close` called while the same thread is inside a write (a signal handler
   that interrupted it) does not re-enter the storage: the write finishes, then closes the
-  bag; :func:`finalise_on_signals` installs SIGINT/SIGTERM handlers that close the bag this
-  way and raise KeyboardInterrupt / SystemExit(128 + N) only once the bag is finalised.
+  bag; :meth:`BagWriter.raise_when_safe` likewise raises a handler's exception only once
+  the write in progress is complete. :func:`finalise_on_signals` installs SIGINT/SIGTERM
+  handlers that close the bag this way and raise KeyboardInterrupt / SystemExit(128 + N)
+  only once the bag is finalised. A handler that raises in the middle of a write (Python's
+  default SIGINT handler does) can leave the open MCAP chunk half-written: recorders
+  should use one of these.
 """
 
 from __future__ import annotations
@@ -18,7 +22,8 @@ import operator
 import signal
 import threading
 import time
-from collections.abc import Callable, Iterable, Mapping
+from collections.abc import Callable, Iterable, Iterator, Mapping
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 from types import FrameType, TracebackType
@@ -122,7 +127,7 @@ class BagWriter:
     # ---- topics ---------------------------------------------------------------------------
     def add_topic(self, name: str, type_name: str, qos: QosProfile | None = None) -> None:
         """Declare a topic (once) so messages can be written to it."""
-        with self._lock:
+        with self._storage_call():
             if name in self._topics:
                 if self._topics[name].type != type_name:
                     raise BagError(f"{self.path}: topic {name} already has type "
@@ -200,17 +205,35 @@ class BagWriter:
                 if t_ns > self._end_ns:
                     self._end_ns = t_ns
             finally:
-                self._busy = False
-                if self._close_pending:
-                    self._close()
-        if self._raise_after is not None:
-            exc, self._raise_after = self._raise_after, None
-            raise exc
+                pending = self._leave()
+        if pending is not None:
+            raise pending
+
+    def _leave(self) -> BaseException | None:
+        """End a storage call (lock held): a close() or exception a signal handler asked
+        for while it ran happens now; returns the exception to raise once unlocked."""
+        self._busy = False
+        if self._close_pending:
+            self._close()
+        exc, self._raise_after = self._raise_after, None
+        return exc
+
+    @contextmanager
+    def _storage_call(self) -> Iterator[None]:
+        """The lock, with this writer marked busy (for calls off the per-message path)."""
+        with self._lock:
+            try:
+                self._busy = True
+                yield
+            finally:
+                pending = self._leave()
+        if pending is not None:
+            raise pending
 
     # ---- flushing and closing -------------------------------------------------------------
     def _flush_loop(self) -> None:
         while not self._stop.wait(self._interval_s / 4):
-            with self._lock:
+            with self._storage_call():
                 if self._closed:
                     return
                 due = time.monotonic() - self._sink.flushed_at >= 0.75 * self._interval_s
@@ -220,8 +243,8 @@ class BagWriter:
     def flush(self) -> None:
         """Make everything written so far survive a kill: close the MCAP chunk and push it
         to the file, or commit the sqlite3 rows."""
-        with self._lock:
-            if not self._closed and not self._busy:
+        with self._storage_call():
+            if not self._closed:
                 self._sink.flush()
 
     def close(self) -> bool:
@@ -235,12 +258,21 @@ class BagWriter:
             self._close()
             return True
 
+    def raise_when_safe(self, exc: BaseException) -> None:
+        """Raise ``exc`` at once, or, when called from inside this thread's own storage call
+        (a signal handler that interrupted a write), as soon as that call has finished, so
+        the storage is never left half-written. For signal handlers of recorders."""
+        with self._lock:
+            if self._busy:
+                self._raise_after = exc
+                return
+        raise exc
+
     def close_then_raise(self, exc: BaseException) -> None:
-        """Close the bag, then raise ``exc``: at once, or, when called from inside this
-        thread's own write (a signal handler), right after that write finished it."""
-        if self.close():
-            raise exc
-        self._raise_after = exc
+        """Close the bag, then raise ``exc`` (both deferred to the end of a write this call
+        interrupted: see :meth:`raise_when_safe`)."""
+        self.close()
+        self.raise_when_safe(exc)
 
     def _metadata(self) -> dict[str, Any]:
         topics = [TopicInfo(t.name, t.type, t.count, "cdr", t.type_hash, (t.qos.to_dict(),))
