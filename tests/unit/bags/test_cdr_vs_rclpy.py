@@ -31,7 +31,14 @@ import pytest
 
 from hybrid_sitl.io.cdr import _INT_RANGE, decode, encode
 from hybrid_sitl.io.cdr_reference import rosbags_serialize
-from hybrid_sitl.messages import Field, TypeLibrary, canonical, default_library
+from hybrid_sitl.messages import (
+    Field,
+    TypeLibrary,
+    canonical,
+    constants,
+    default_library,
+    template,
+)
 from hybrid_sitl.topics import TOPICS
 
 CONTRACT_TYPES = sorted({t.type for t in TOPICS.values()})
@@ -160,3 +167,24 @@ def test_clock_layout_by_hand() -> None:
     """builtin_interfaces/Time is int32 sec + uint32 nanosec after the 4-byte header."""
     assert encode("rosgraph_msgs/msg/Clock", {"clock": 3_000_000_007}) == \
         b"\x00\x01\x00\x00" + struct.pack("<iI", 3, 7)
+
+
+@pytest.mark.parametrize("typ", CONTRACT_TYPES)
+def test_schema_defaults_and_constants_match_rclpy(typ: str) -> None:
+    """The one schema source against rosidl's generated classes: a default-constructed
+    rclpy message is ``canonical(typ, {})`` (the written defaults: Quaternion w = 1,
+    NavSatStatus status = -2), and every constant has rclpy's value."""
+    pytest.importorskip("rclpy", reason="rclpy is not installed")
+    convert = pytest.importorskip("hybrid_sitl.nodes.convert")
+    try:
+        cls = convert.message_class(typ)
+    except ImportError as exc:
+        pytest.skip(f"message package not built/sourced ({exc})")
+    assert convert.from_ros(cls()) == canonical(typ, {}) == template(typ)
+    for name, value in constants(typ).items():
+        assert getattr(cls, name) == value and type(getattr(cls, name)) is type(value), name
+
+
+def test_recovery_stages_come_from_the_schema() -> None:
+    assert constants("hybrid_msgs/msg/RecoveryCommand") == {"DROGUE": 1, "MAIN": 2}
+    assert template("sensor_msgs/msg/Imu")["orientation"]["w"] == 1.0
