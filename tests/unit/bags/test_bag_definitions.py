@@ -1,4 +1,5 @@
-"""Message definitions: the rosbag2 ``ros2msg`` schema text, RIHS01 hashes, the lookup."""
+"""Message definitions a bag embeds: the rosbag2 ``ros2msg`` schema text, RIHS01 hashes, the
+.msg lookup of the one schema source (``hybrid_sitl.messages``)."""
 
 from __future__ import annotations
 
