@@ -9,12 +9,14 @@ import struct
 import subprocess
 import sys
 import textwrap
+import time
 from pathlib import Path
 
 import pytest
 
-from hybrid_sitl.io.bag_recover import format_recover_report, recover, verify
-from hybrid_sitl.io.bags import BagError, BagWriter, bag_info, read_bag
+from hybrid_sitl.io.bags import BagError, BagWriter, bag_info, read_bag, verify
+from hybrid_sitl.io.bags.definitions import definition
+from hybrid_sitl.io.bags.recover import format_recover_report, recover
 
 NODES = Path(__file__).resolve().parents[3] / "nodes"
 TOPICS = {"/clock": "rosgraph_msgs/msg/Clock", "/sim/step_done": "hybrid_msgs/msg/StepDone"}
@@ -63,7 +65,7 @@ def test_unflushed_chunk_is_lost_flushed_ones_recovered(tmp_path: Path, library)
     info = bag_info(killed)
     assert (info.message_count, info.start_ns, info.end_ns) == (160, 0, 79 * STEP_NS)
     assert info.topic("/sim/step_done").type_description_hash == \
-        library.definition("hybrid_msgs/msg/StepDone").type_hash
+        definition(library, "hybrid_msgs/msg/StepDone").type_hash
     assert (killed / "killed_0.mcap.unrecovered").is_file()
     assert "messages recovered: 160" in format_recover_report(report)
     assert recover(killed).action == "none"       # idempotent
@@ -124,10 +126,8 @@ def test_complete_mcap_without_metadata_gets_metadata_only(tmp_path: Path, libra
 
 CHILD = textwrap.dedent("""
     import sys, time
-    from hybrid_sitl.io.bags import BagWriter, exit_on_sigterm
+    from hybrid_sitl.io.bags import BagWriter, finalise_on_signals
     path, storage, mode = sys.argv[1:4]
-    if mode == "term":
-        exit_on_sigterm()
     topics = {"/clock": "rosgraph_msgs/msg/Clock",
               "/sim/step_done": "hybrid_msgs/msg/StepDone"}
     def steps(w, a, b):
@@ -137,10 +137,17 @@ CHILD = textwrap.dedent("""
             w.write_msg("/sim/step_done", t, {"header": {"stamp": t}, "step": k})
     with BagWriter(path, storage, topics, chunk_size_bytes=1 << 30,
                    chunk_interval_s=1e9) as w:
+        if mode in ("int", "term", "busy"):
+            finalise_on_signals(w)
         steps(w, 0, 100)
         w.flush()
         steps(w, 100, 120)
         print("ready", flush=True)
+        if mode == "busy":
+            k = 120
+            while True:                   # the signal lands in the middle of writes
+                steps(w, k, k + 1)
+                k += 1
         time.sleep(60)
 """)
 
@@ -181,7 +188,7 @@ def test_sigkill_then_recover(tmp_path: Path, msg_dir: Path, storage: str) -> No
 def test_ctrl_c_and_sigterm_finalise(tmp_path: Path, msg_dir: Path, mode: str,
                                      sig: signal.Signals, rc: int) -> None:
     """Python ends a KeyboardInterrupt by re-raising SIGINT (rc -2), after the with block
-    closed the bag; SIGTERM with exit_on_sigterm() exits 143 the same way."""
+    closed the bag; SIGTERM with finalise_on_signals() exits 143 the same way."""
     bag, code = run_child(tmp_path, msg_dir, "mcap", mode, sig)
     assert code == rc
     info = bag_info(bag)                          # metadata.yaml written by close()
@@ -237,3 +244,67 @@ def test_rosbags_mcap_without_crcs_is_rewritten_with_crcs(tmp_path: Path) -> Non
     assert (report.action, report.messages_recovered) == ("rewritten", 30)
     assert verify(bag).ok
     assert [r.msg["clock"] for r in read_bag(bag)] == [k * 10**9 for k in range(30)]
+
+
+def test_timer_flushes_an_idle_writer(tmp_path: Path, library) -> None:
+    """Messages written before the writer went idle reach the file within
+    chunk_interval_s, without another write: a kill then loses nothing of them."""
+    w = BagWriter(tmp_path / "idle", "mcap", TOPICS, library=library,
+                  chunk_size_bytes=1 << 30, chunk_interval_s=0.2)
+    write_steps(w, 0, 30)
+    deadline = time.monotonic() + 5.0
+    while time.monotonic() < deadline and (w.path / w.file_name).stat().st_size < 2000:
+        time.sleep(0.05)
+    killed = tmp_path / "killed"
+    snapshot(w.path / w.file_name, killed)
+    w.close()
+    assert recover(killed).messages_recovered == 60
+    assert steps_in(killed) == list(range(30))
+
+
+@pytest.mark.parametrize("storage", ["mcap", "sqlite3"])
+def test_close_from_inside_a_write_waits_for_it(tmp_path: Path, library, storage: str) -> None:
+    """A signal handler that closes the bag while this thread is inside a write: the write
+    completes, then the bag is finalised; close_then_raise raises only after that."""
+    w = BagWriter(tmp_path / "b", storage, TOPICS, library=library)
+    write_steps(w, 0, 10)
+    sink_message = w._sink.message
+    calls = []
+
+    def interrupted(channel: int, t_ns: int, data: bytes) -> None:
+        calls.append(w.close())                  # what a signal handler would do here
+        sink_message(channel, t_ns, data)        # the interrupted write goes on
+        assert not w.closed
+
+    w._sink.message = interrupted
+    w.write_msg("/clock", 10 * STEP_NS, {"clock": 10 * STEP_NS})
+    assert calls == [False] and w.closed
+    info = bag_info(w.path)
+    assert info.message_count == 21 and verify(w.path).ok
+    with pytest.raises(BagError, match="closed"):
+        w.write_msg("/clock", 0, {"clock": 0})
+
+    w2 = BagWriter(tmp_path / "c", storage, TOPICS, library=library)
+    inner = w2._sink.message
+
+    def interrupted_then_raise(channel: int, t_ns: int, data: bytes) -> None:
+        w2.close_then_raise(KeyboardInterrupt())
+        inner(channel, t_ns, data)
+
+    w2._sink.message = interrupted_then_raise
+    with pytest.raises(KeyboardInterrupt):
+        w2.write_msg("/clock", 0, {"clock": 0})
+    assert w2.closed and bag_info(w2.path).message_count == 1 and verify(w2.path).ok
+
+
+def test_sigterm_while_writing_finalises_a_valid_bag(tmp_path: Path, msg_dir: Path) -> None:
+    """SIGTERM lands while the recorder writes as fast as it can: the handler waits for the
+    write in progress, finalises the bag and exits 143; every count matches."""
+    bag, code = run_child(tmp_path, msg_dir, "mcap", "busy", signal.SIGTERM)
+    assert code == 128 + 15
+    report = verify(bag)
+    assert report.ok, report.problems
+    steps = steps_in(bag)
+    assert steps == list(range(len(steps))) and len(steps) >= 120
+    n = bag_info(bag).message_count
+    assert n == report.messages and n - 2 * len(steps) in (0, 1)   # /clock, then step_done
