@@ -125,6 +125,7 @@ def _run_graph(scen: Any, args: argparse.Namespace, bag: Path) -> tuple[dict | N
     from hybrid_sitl.engine.graph_plan import RECORDER, isolated_set
     from hybrid_sitl.engine.launcher import GraphRun, Launcher
     from hybrid_sitl.io.bags import read_bag
+    from hybrid_sitl.io.bags.metadata import run_custom_data
     from hybrid_sitl.summary import summarize
 
     isolate = (*scen.clock.isolate, *args.isolate)
@@ -137,7 +138,9 @@ def _run_graph(scen: Any, args: argparse.Namespace, bag: Path) -> tuple[dict | N
                    storage=args.storage, seed=args.seed, t_end_s=args.t_end, rtf=rtf,
                    participants=tuple(args.participant), manual=args.manual,
                    isolate=isolate, strict_lockstep=args.strict_lockstep, record=record,
-                   summary_path=summary_file, scenario_name=scen.name)
+                   summary_path=summary_file, scenario_name=scen.name,
+                   custom_data=run_custom_data(scen.path, "graph", scen.run.seed,
+                                               ["hybrid-sitl", *sys.argv[1:]]))
     # --quiet hides the nodes' INFO lines, never their warnings and errors.
     log = (lambda line: None if "] [INFO]" in line or line.endswith("] [INFO]")
            else print(line, flush=True)) if args.quiet else None
@@ -178,9 +181,7 @@ def _progress_printer() -> Any:
 
 
 def _report(bag: Path, summary: dict[str, Any]) -> Path:
-    from hybrid_sitl.io.bags import read_bag
-    from hybrid_sitl.io.report import run_plot
+    """The run's report (figures and index.html) in ``BAG/report``."""
+    from hybrid_sitl.io.run_report import write_report
 
-    out = bag / "report.png" if bag.is_dir() else bag.with_suffix(".png")
-    run_plot(list(read_bag(bag)), summary, out)
-    return out
+    return write_report(bag, bag / "report")

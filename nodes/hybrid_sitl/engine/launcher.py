@@ -53,6 +53,7 @@ class GraphRun:
     record: bool = True             # False: the recorder keeps the run in memory only
     summary_path: Path | None = None   # where the container writes the run's summary
     scenario_name: str = ""
+    custom_data: dict[str, str] = field(default_factory=dict)   # into the bag's metadata
     extra_args: dict[str, list[str]] = field(default_factory=dict)
 
 
@@ -133,7 +134,8 @@ class Launcher:
             clock["participants"] = list(run.participants)
         out = {"/**": {"ros__parameters": every},
                RECORDER: {"ros__parameters": {"bag_path": str(run.bag_path) if run.record
-                                              else "", "storage": run.storage}},
+                                              else "", "storage": run.storage,
+                                              "custom_data": json.dumps(run.custom_data)}},
                CLOCK_NODE: {"ros__parameters": clock}}
         if run.manual:
             out["flight_computer"] = {"ros__parameters": {"countdown": {"manual": True}}}

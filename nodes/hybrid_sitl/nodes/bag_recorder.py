@@ -9,6 +9,7 @@ stamped between steps was published at the next step).
 Subscribes: every topic of the graph file (serialized, ``raw=True``), ``/clock``.
 Publishes: ``/sim/step_done``.
 Parameters: ``bag_path`` (directory to create), ``storage`` ("mcap" | "sqlite3"),
+``custom_data`` (JSON object of strings for the bag's metadata),
 ``step_s`` [s] (``/**``), ``lockstep_graph`` (path, set by the launcher).
 On SIGINT/SIGTERM it drains the last step (up to ``drain_timeout_s`` [s], default 3) and
 finalises the bag (metadata.yaml, MCAP summary). After SIGKILL, ``hybrid-sitl bag recover``
@@ -17,6 +18,7 @@ restores everything up to the last flushed chunk.
 
 from __future__ import annotations
 
+import json
 import time
 from typing import Any
 
@@ -47,7 +49,8 @@ class BagRecorder(Node):
         self.drain_timeout_s = float(mapping.get("drain_timeout_s", 3.0))
         recorded = dict(graph.get("topics", {}))
         self.writer = BagWriter(mapping["bag_path"], storage=mapping.get("storage", "mcap"),
-                                topics=recorded)
+                                topics=recorded,
+                                custom_data=json.loads(mapping.get("custom_data", "{}")))
         subs = tuple(t for t in recorded if t != topics.CLOCK_TOPIC)
         self.create_subscription(message_class("rosgraph_msgs/msg/Clock"), topics.CLOCK_TOPIC,
                                  self._on_clock, qos.CLOCK)

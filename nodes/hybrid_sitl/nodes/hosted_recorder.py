@@ -13,11 +13,13 @@ memory is all it writes to.
 
 Subscribes: every topic of the run that no node of the container publishes (raw).
 Publishes: nothing. Parameters: ``bag_path`` (directory to create; empty: no bag),
-``storage`` ("mcap" | "sqlite3"), ``step_s`` [s] (``/**``).
+``storage`` ("mcap" | "sqlite3"), ``custom_data`` (JSON object of strings: the run's
+scenario and command line, stored in the bag's metadata), ``step_s`` [s] (``/**``).
 """
 
 from __future__ import annotations
 
+import json
 from collections.abc import Iterable
 
 from rclpy.node import Node
@@ -44,8 +46,9 @@ class HostedRecorder(Node):
         run = build(RunParams, {k: mapping[k] for k in ("step_s", "seed") if k in mapping})
         self.step_ns = run.step_ns
         path = mapping.get("bag_path", "")
-        self.writer = BagWriter(path, storage=mapping.get("storage", "mcap"),
-                                topics=recorded) if path else None
+        self.writer = BagWriter(path, storage=mapping.get("storage", "mcap"), topics=recorded,
+                                custom_data=json.loads(mapping.get("custom_data", "{}"))
+                                ) if path else None
         self.memory: list[Record] | None = [] if keep else None
         self.outside: list[tuple[str, bytes]] = []
         self.classes = {t: message_class(typ) for t, typ in recorded.items()}
