@@ -12,6 +12,7 @@ a default is required. ``ParameterError`` from ``__post_init__`` gets the full d
 from __future__ import annotations
 
 import dataclasses
+import math
 import re
 import types
 import typing
@@ -105,7 +106,7 @@ def _type_name(tp: Any) -> str:
 def _coerce(tp: Any, value: Any, name: str) -> Any:
     origin = typing.get_origin(tp)
     args = typing.get_args(tp)
-    if dataclasses.is_dataclass(tp):
+    if isinstance(tp, type) and dataclasses.is_dataclass(tp):
         if not isinstance(value, Mapping):
             raise ParameterError(name, value, f"must be a mapping of {_type_name(tp)} fields")
         return build(tp, value, prefix=name)
@@ -140,6 +141,8 @@ def _coerce(tp: Any, value: Any, name: str) -> Any:
     if tp is float:
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             raise ParameterError(name, value, "must be a number")
+        if not math.isfinite(value):
+            raise ParameterError(name, value, "must be a finite number (not inf or NaN)")
         return float(value)
     if tp is int:
         if isinstance(value, bool) or not isinstance(value, int):

@@ -41,7 +41,6 @@ class Topic:
 CLOCK_TOPIC = "/clock"
 STEP_DONE = "/sim/step_done"
 SIM_EVENTS = "/sim/events"
-SIM_STATUS = "/sim/status"
 FEED_STATE = "/feed/state"
 MOTOR_STATE = "/motor/state"
 THRUSTER_CMD = "/acs/thruster_cmd"

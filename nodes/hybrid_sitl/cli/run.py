@@ -81,6 +81,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     else:
         bag = args.record if args.record is not None else default_bag(args.scenario)
     try:
+        summary: dict[str, Any] | None
         if args.engine == "batch":
             summary = _run_batch(scen, args, bag)
             code = 0

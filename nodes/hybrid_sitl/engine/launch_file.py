@@ -27,11 +27,11 @@ def launch_description(scenario_path: Path, scenario: dict[str, Any], nodes: tup
               {"from": str(scenario_path.resolve())},
               {"name": "lockstep_graph", "value": str(graph_file.resolve())}]
 
-    def node(name: str, exe: str, extra: list[dict[str, Any]] = ()) -> dict[str, Any]:
+    def node(name: str, exe: str, extra: tuple[dict[str, Any], ...] = ()) -> dict[str, Any]:
         return {"node": {"pkg": PACKAGE, "exec": exe, "name": name,
                          "param": [*common, *extra]}}
 
-    entries = [node(RECORDER, "bag_recorder", [{"name": "bag_path", "value": str(bag_path)}])]
+    entries = [node(RECORDER, "bag_recorder", ({"name": "bag_path", "value": str(bag_path)},))]
     entries += [node(n, n if n in _OWN_EXEC else "component_node") for n in nodes]
     entries.append(node(CLOCK_NODE, "sim_clock"))
     return {"launch": entries}

@@ -18,7 +18,6 @@ restores everything up to the last flushed chunk.
 
 from __future__ import annotations
 
-import json
 import time
 from typing import Any
 
@@ -28,14 +27,13 @@ from rclpy.node import Node
 from rclpy.serialization import serialize_message
 
 from hybrid_sitl import topics
-from hybrid_sitl.engine.conductor import RunParams
+from hybrid_sitl.engine.record import recorder_params
 from hybrid_sitl.io.bags import BagWriter
 from hybrid_sitl.nodes import qos
 from hybrid_sitl.nodes.component_node import spin_lockstep
 from hybrid_sitl.nodes.convert import clock_ns, message_class
 from hybrid_sitl.nodes.lockstep import Lockstep, load_graph
 from hybrid_sitl.nodes.runtime import node_parameters, run
-from hybrid_sitl.params import build
 
 
 class BagRecorder(Node):
@@ -45,12 +43,11 @@ class BagRecorder(Node):
         super().__init__("bag_recorder", automatically_declare_parameters_from_overrides=True)
         mapping = node_parameters(self)
         graph = load_graph(mapping.get("lockstep_graph", ""))
-        run_params = build(RunParams, {k: mapping[k] for k in ("step_s", "seed") if k in mapping})
-        self.drain_timeout_s = float(mapping.get("drain_timeout_s", 3.0))
+        run_params, own = recorder_params(mapping)
+        self.drain_timeout_s = own.drain_timeout_s
         recorded = dict(graph.get("topics", {}))
-        self.writer = BagWriter(mapping["bag_path"], storage=mapping.get("storage", "mcap"),
-                                topics=recorded,
-                                custom_data=json.loads(mapping.get("custom_data", "{}")))
+        self.writer = BagWriter(own.bag_path, storage=own.storage, topics=recorded,
+                                custom_data=own.custom)
         subs = tuple(t for t in recorded if t != topics.CLOCK_TOPIC)
         self.create_subscription(message_class("rosgraph_msgs/msg/Clock"), topics.CLOCK_TOPIC,
                                  self._on_clock, qos.CLOCK)

@@ -40,8 +40,9 @@ class ComponentNode(Node):
         return self.component.step(t_ns, inputs)
 
 
-def spin_lockstep(node: Node, executor: Executor) -> None:
-    """Serve callbacks and run steps until shutdown (steps run outside the callbacks)."""
+def spin_lockstep(node: Any, executor: Executor) -> None:
+    """Serve callbacks and run steps until shutdown (steps run outside the callbacks);
+    ``node`` is a Node with a ``lockstep`` (:class:`Lockstep`)."""
     lockstep: Lockstep = node.lockstep
     while True:
         executor.spin_once(timeout_sec=0.05)

@@ -44,6 +44,7 @@ import sys
 import threading
 import time
 from collections import defaultdict
+from functools import partial
 from typing import Any
 
 import rclpy
@@ -108,7 +109,7 @@ class Container:
         # the conductor hears the events of outside participants too
         self.event_subs = [
             self.clock.create_subscription(self.clock.event_cls, t,
-                                           (lambda m, t=t: self._on_outside(t, m)),
+                                           partial(self._on_outside, t),
                                            qos.for_topic(t))
             for t in EVENT_TOPICS if t not in internal and t not in claimed]
         self.inbox_topics = frozenset(t for t in inbox_topics if t not in internal)
@@ -126,7 +127,7 @@ class Container:
         self.clock.on_done_counts = self._on_counts
         self.outside_readers: dict[str, int] = spec.get("outside_readers", {})
         self.stepper = Stepper([h.component for h in self.hosts])
-        self.publisher_of = {}
+        self.publisher_of: dict[str, HostedNode] = {}
         for host in self.hosts:
             for t in host.pubs:
                 self.publisher_of.setdefault(t, host)

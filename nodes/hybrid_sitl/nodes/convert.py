@@ -11,7 +11,7 @@ from functools import cache
 from typing import Any
 
 from hybrid_sitl.messages import canonical
-from hybrid_sitl.timebase import NS_PER_S
+from hybrid_sitl.timebase import ns_to_stamp, stamp_to_ns
 
 _ROS_TIME = {"builtin_interfaces/Time", "builtin_interfaces/Duration"}
 
@@ -29,9 +29,9 @@ def _full(ros_type: str) -> str:
 
 
 @cache
-def _plan(cls: type) -> list[tuple[str, str, Any]]:
+def _plan(cls: Any) -> list[tuple[str, str, Any]]:
     """(field, kind, arg) per field: kind in time|msg|msgseq|plain."""
-    plan = []
+    plan: list[tuple[str, str, Any]] = []
     for name, ftype in cls.get_fields_and_field_types().items():
         inner = ftype
         seq = False
@@ -55,7 +55,7 @@ def _set(obj: Any, data: dict[str, Any]) -> Any:
         value = data[name]
         if kind == "time":
             t = getattr(obj, name)
-            t.sec, t.nanosec = divmod(int(value), NS_PER_S)
+            t.sec, t.nanosec = ns_to_stamp(int(value))
         elif kind == "msg":
             _set(getattr(obj, name), value)
         elif kind == "msgseq":
@@ -75,7 +75,7 @@ def _get(obj: Any) -> dict[str, Any]:
     for name, kind, _sub in _plan(type(obj)):
         value = getattr(obj, name)
         if kind == "time":
-            out[name] = value.sec * NS_PER_S + value.nanosec
+            out[name] = stamp_to_ns(value.sec, value.nanosec)
         elif kind == "msg":
             out[name] = _get(value)
         elif kind == "msgseq":
@@ -94,5 +94,5 @@ def from_ros(msg: Any) -> dict[str, Any]:
 
 def clock_ns(msg: Any) -> int:
     """Sim time of a rosgraph_msgs/Clock message in integer nanoseconds."""
-    return msg.clock.sec * NS_PER_S + msg.clock.nanosec
+    return stamp_to_ns(msg.clock.sec, msg.clock.nanosec)
 

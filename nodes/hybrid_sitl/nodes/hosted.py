@@ -17,6 +17,7 @@ Parameters: the component's ``Params`` (its section of the scenario file), ``ste
 from __future__ import annotations
 
 from collections.abc import Callable
+from functools import partial
 from typing import Any
 
 from rclpy.node import Node
@@ -85,7 +86,7 @@ class HostedNode(Node):
             claimed.add(t)
             self.subs.append(self.create_subscription(
                 message_class(topics.topic(t).type), t,
-                (lambda m, t=t: inbox(t, m)), qos.for_topic(t)))
+                partial(inbox, t), qos.for_topic(t)))
 
     def refresh_readers(self) -> None:
         """Count the readers of each of our topics (all outside the container)."""

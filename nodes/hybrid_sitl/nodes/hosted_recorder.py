@@ -19,21 +19,19 @@ scenario and command line, stored in the bag's metadata), ``step_s`` [s] (``/**`
 
 from __future__ import annotations
 
-import json
 from collections.abc import Iterable
+from functools import partial
 
 from rclpy.node import Node
 from rclpy.serialization import deserialize_message
 
 from hybrid_sitl import topics
-from hybrid_sitl.engine.conductor import RunParams
-from hybrid_sitl.engine.record import Record
+from hybrid_sitl.engine.record import Record, recorder_params
 from hybrid_sitl.io.bags import BagWriter
 from hybrid_sitl.nodes import qos
 from hybrid_sitl.nodes.convert import from_ros, message_class
 from hybrid_sitl.nodes.lockstep import raw_stamp_ns
 from hybrid_sitl.nodes.runtime import node_parameters
-from hybrid_sitl.params import build
 
 
 class HostedRecorder(Node):
@@ -42,13 +40,10 @@ class HostedRecorder(Node):
     def __init__(self, recorded: dict[str, str], internal_topics: frozenset[str], *,
                  keep: bool) -> None:
         super().__init__("bag_recorder", automatically_declare_parameters_from_overrides=True)
-        mapping = node_parameters(self)
-        run = build(RunParams, {k: mapping[k] for k in ("step_s", "seed") if k in mapping})
+        run, own = recorder_params(node_parameters(self))
         self.step_ns = run.step_ns
-        path = mapping.get("bag_path", "")
-        self.writer = BagWriter(path, storage=mapping.get("storage", "mcap"), topics=recorded,
-                                custom_data=json.loads(mapping.get("custom_data", "{}"))
-                                ) if path else None
+        self.writer = BagWriter(own.bag_path, storage=own.storage, topics=recorded,
+                                custom_data=own.custom) if own.bag_path else None
         self.memory: list[Record] | None = [] if keep else None
         self.outside: list[tuple[str, bytes]] = []
         self.classes = {t: message_class(typ) for t, typ in recorded.items()}
@@ -56,8 +51,10 @@ class HostedRecorder(Node):
             if t in internal_topics or t == topics.CLOCK_TOPIC:
                 continue
             self.create_subscription(self.classes[t], t,
-                                     (lambda m, t=t: self.outside.append((t, m))),
-                                     qos.for_topic(t), raw=True)
+                                     partial(self._on_raw, t), qos.for_topic(t), raw=True)
+
+    def _on_raw(self, topic: str, data: bytes) -> None:
+        self.outside.append((topic, data))
 
     def record(self, records: Iterable[Record]) -> None:
         """Write one step's records and whatever arrived from outside since the last step."""

@@ -30,9 +30,10 @@ from __future__ import annotations
 import json
 import time
 from collections import defaultdict
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
+from functools import partial
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 from rclpy.duration import Duration
 from rclpy.node import Node
@@ -40,12 +41,14 @@ from rclpy.node import Node
 from hybrid_sitl import topics
 from hybrid_sitl.nodes import qos
 from hybrid_sitl.nodes.convert import clock_ns, from_ros, message_class, to_ros
+from hybrid_sitl.timebase import ns_to_stamp, stamp_to_ns
 
 READY_STEP = 2**64 - 1          # StepDone.step value that announces "ready for tick 0"
 READY_PERIOD_S = 0.25           # how often a ready participant repeats its announcement
 ACK_TIMEOUT_S = 5.0             # longest wait for readers to acknowledge a sporadic message
 
-StepFn = Callable[[int, int, dict[str, list[dict[str, Any]]]], dict[str, list[dict[str, Any]]]]
+# (step, t_ns, inputs by topic) -> outputs by topic; raw nodes get and give serialized bytes
+StepFn = Callable[[int, int, dict[str, list[Any]]], dict[str, list[Any]]]
 
 
 def adopt_time_source(node: Node) -> Callable[[Any], None]:
@@ -82,7 +85,7 @@ def load_graph(path: str) -> dict[str, Any]:
 def stamp_ns(msg: Any) -> int:
     """Header stamp of an rclpy message (every message of the contract has one first)."""
     stamp = msg.header.stamp
-    return stamp.sec * 1_000_000_000 + stamp.nanosec
+    return stamp_to_ns(stamp.sec, stamp.nanosec)
 
 
 class Lockstep:
@@ -106,7 +109,7 @@ class Lockstep:
                                               qos.for_topic(t)) for t in publishes}
         self.subs = {t: node.create_subscription(
             message_class(topics.topic(t).type), t,
-            (lambda m, t=t: self._on_input(t, m)), qos.for_topic(t), raw=raw)
+            partial(self._on_input, t), qos.for_topic(t), raw=raw)
             for t in subscribes}
         self.done_pub = node.create_publisher(message_class(topics.topic(topics.STEP_DONE).type),
                                               topics.STEP_DONE, qos.CONTROL)
@@ -179,7 +182,7 @@ class Lockstep:
     def drain(self) -> None:
         """Take every message the input readers hold right now (see the module docstring)."""
         for topic, sub in self.subs.items():
-            take_all(sub, lambda m, topic=topic: self._on_input(topic, m))
+            take_all(sub, partial(self._on_input, topic))
 
     def publish(self, step: int, outputs: dict[str, list[dict[str, Any]]]) -> None:
         """Publish a step's outputs, fence the sporadic ones, then StepDone (counting them,
@@ -201,11 +204,11 @@ class Lockstep:
                 self.node.get_logger().warning(f"{pub.topic_name}: readers did not acknowledge")
         self.send_done(step, counted)
 
-    def send_done(self, step: int, counted: list[tuple[str, int]] = ()) -> None:
+    def send_done(self, step: int, counted: Sequence[tuple[str, int]] = ()) -> None:
         """Publish StepDone for ``step`` with the (topic, count) of its messages."""
         done = self._step_done_cls()
-        done.header.stamp.sec, done.header.stamp.nanosec = divmod(
-            (0 if step == READY_STEP else step * self.step_ns), 1_000_000_000)
+        done.header.stamp.sec, done.header.stamp.nanosec = ns_to_stamp(
+            0 if step == READY_STEP else step * self.step_ns)
         done.node = self.name
         done.step = step
         done.topics = [t for t, _ in counted]
@@ -256,8 +259,7 @@ def take_all(sub: Any, callback: Callable[[Any], None]) -> None:
 
 def raw_stamp_ns(data: bytes) -> int:
     """Header stamp straight from a serialized CDR message (header is the first field)."""
-    little = data[1] & 1
-    order = "little" if little else "big"
+    order: Literal["little", "big"] = "little" if data[1] & 1 else "big"
     sec = int.from_bytes(data[4:8], order, signed=True)
     nsec = int.from_bytes(data[8:12], order)
-    return sec * 1_000_000_000 + nsec
+    return stamp_to_ns(sec, nsec)

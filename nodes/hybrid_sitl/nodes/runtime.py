@@ -24,8 +24,9 @@ ROS_BUILTIN = ("use_sim_time", "start_type_description_service")
 
 def node_parameters(node: Node) -> dict[str, Any]:
     """All parameter overrides of ``node`` as a nested mapping (dotted names unflattened)."""
-    flat = {}
-    for name, param in node.get_parameters_by_prefix("").items():
+    flat: dict[str, Any] = {}
+    params: dict[str, Any] = dict(node.get_parameters_by_prefix(""))
+    for name, param in params.items():
         value = param.value
         if isinstance(value, (array.array, tuple)) or type(value).__name__ == "ndarray":
             value = list(value)
@@ -73,7 +74,7 @@ def ignore_signals() -> None:
     signal.signal(signal.SIGTERM, signal.SIG_IGN)
 
 
-def run(make_node: Callable[[], Node], spin: Callable[[Node, Executor], None]) -> None:
+def run(make_node: Callable[[], Any], spin: Callable[[Any, Executor], None]) -> None:
     """Create the node, spin it with ``spin`` and shut down cleanly (exit 2 on bad input).
 
     SIGINT and SIGTERM stop ``spin`` at its next safe point (:func:`raise_if_stopped`) and

@@ -35,7 +35,7 @@ from hybrid_sitl.nodes.convert import message_class
 from hybrid_sitl.nodes.lockstep import READY_STEP, adopt_time_source, load_graph
 from hybrid_sitl.nodes.runtime import node_parameters
 from hybrid_sitl.params import build
-from hybrid_sitl.timebase import NS_PER_S
+from hybrid_sitl.timebase import ns_to_stamp
 
 
 class SimClock(Node):
@@ -99,7 +99,7 @@ class SimClock(Node):
     def tick(self, step: int) -> Any:
         """Publish /clock for ``step``; return the message."""
         msg = self.clock_cls()
-        msg.clock.sec, msg.clock.nanosec = divmod(self.conductor.time_ns(step), NS_PER_S)
+        msg.clock.sec, msg.clock.nanosec = ns_to_stamp(self.conductor.time_ns(step))
         self.step = step
         self.clock_pub.publish(msg)
         self._set_ros_time(msg)
