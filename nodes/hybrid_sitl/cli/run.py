@@ -91,7 +91,8 @@ def cmd_run(args: argparse.Namespace) -> int:
             if not args.no_record:
                 summary["bag"] = str(bag)
             if not args.no_report and not args.no_record:
-                summary["report"] = str(_report(bag, summary))
+                page = bag / "report" / "index.html"   # the graph's container wrote it
+                summary["report"] = str(page if page.exists() else _report(bag, summary))
             print_summary(summary)
             if args.summary_json is not None:
                 args.summary_json.parent.mkdir(parents=True, exist_ok=True)
@@ -140,6 +141,7 @@ def _run_graph(scen: Any, args: argparse.Namespace, bag: Path) -> tuple[dict | N
                    participants=tuple(args.participant), manual=args.manual,
                    isolate=isolate, strict_lockstep=args.strict_lockstep, record=record,
                    summary_path=summary_file, scenario_name=scen.name,
+                   report_dir=None if args.no_report or args.no_record else bag / "report",
                    custom_data=run_custom_data(scen.path, "graph", scen.run.seed,
                                                ["hybrid-sitl", *sys.argv[1:]]))
     # --quiet hides the nodes' INFO lines, never their warnings and errors.

@@ -55,6 +55,7 @@ class SimClockParams:
     isolate: tuple[str, ...] = ()          # nodes in processes of their own ("all": every one)
     scenario_name: str = ""                # for the run's summary (set by the launcher)
     summary_path: str = ""                 # where the graph writes the summary JSON
+    report_dir: str = ""                   # where the graph writes the run report ("": none)
 
     def __post_init__(self) -> None:
         require(0.0 < self.t_end_s <= 1e6, "t_end_s", self.t_end_s, "must be in (0, 1e6] s")

@@ -52,6 +52,7 @@ class GraphRun:
     strict_lockstep: bool = False   # a late message halts the run (exit 3)
     record: bool = True             # False: the recorder keeps the run in memory only
     summary_path: Path | None = None   # where the container writes the run's summary
+    report_dir: Path | None = None     # where the container writes the run's report
     scenario_name: str = ""
     custom_data: dict[str, str] = field(default_factory=dict)   # into the bag's metadata
     extra_args: dict[str, list[str]] = field(default_factory=dict)
@@ -124,6 +125,8 @@ class Launcher:
         clock: dict = {"scenario_name": run.scenario_name}
         if run.summary_path is not None:
             clock["summary_path"] = str(run.summary_path)
+        if run.report_dir is not None:
+            clock["report_dir"] = str(run.report_dir)
         if run.strict_lockstep:
             clock["strict_lockstep"] = True
         if run.t_end_s is not None:

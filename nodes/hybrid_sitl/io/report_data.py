@@ -43,13 +43,17 @@ class RunData:
 
     def __init__(self, records: Sequence[Record]) -> None:
         self.by_topic = group_by_topic(records)
+        self._attitude: Attitude | bool | None = None   # False: no odometry
+        self._msg_cache: dict[str, list[dict]] = {}
 
     def has(self, topic: str) -> bool:
         """The run recorded at least one message on ``topic``."""
         return bool(self.by_topic.get(topic))
 
     def _msgs(self, topic: str) -> list[dict]:
-        return [r.msg for r in self.by_topic.get(topic, ())]
+        if topic not in self._msg_cache:
+            self._msg_cache[topic] = [r.msg for r in self.by_topic.get(topic, ())]
+        return self._msg_cache[topic]
 
     def times(self, topic: str) -> np.ndarray:
         """Header stamps [s] of ``topic`` (log times where a message has no header)."""
@@ -82,14 +86,20 @@ class RunData:
         return (min(float(t[0]) for t in ts), max(float(t[-1]) for t in ts)) if ts else (0, 1)
 
     def attitude(self) -> Attitude | None:
-        """True attitude, body rates and world velocity from ``/vehicle/odom``."""
-        msgs = self._msgs(topics.ODOM)
-        if not msgs:
-            return None
-        q = np.array([[m["pose"]["pose"]["orientation"][k] for k in "wxyz"] for m in msgs])
-        v = np.array([[m["twist"]["twist"]["linear"][k] for k in "xyz"] for m in msgs])
-        rates = np.array([[m["twist"]["twist"]["angular"][k] for k in "xyz"] for m in msgs])
-        w, x, y, z = q.T
+        """True attitude, body rates and world velocity from ``/vehicle/odom`` (computed
+        once: several figures use it)."""
+        if self._attitude is None:
+            self._attitude = self._compute_attitude()
+        return self._attitude or None
+
+    def _compute_attitude(self) -> Attitude | bool:
+        if not self._msgs(topics.ODOM):
+            return False
+        col = self.col
+        w, x, y, z = (col(topics.ODOM, "pose", "pose", "orientation", k) for k in "wxyz")
+        v = np.stack([col(topics.ODOM, "twist", "twist", "linear", k) for k in "xyz"], axis=1)
+        rates = np.stack([col(topics.ODOM, "twist", "twist", "angular", k) for k in "xyz"],
+                         axis=1)
         nose = np.stack([1 - 2 * (y * y + z * z), 2 * (x * y + w * z), 2 * (x * z - w * y)])
         up_row = np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)])
         tilt = np.degrees(np.arccos(np.clip(nose[2], -1.0, 1.0)))

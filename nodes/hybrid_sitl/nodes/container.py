@@ -368,6 +368,12 @@ class Container:
                                 end_reason=conductor.end_reason, late_messages=table)
             with open(self.summary_path, "w") as fh:
                 json.dump(summary, fh, indent=2)
+            report_dir = self.clock.params.report_dir
+            if report_dir and self.recorder.writer is not None:   # from memory, not the bag
+                from hybrid_sitl.io.run_report import write_report
+
+                write_report(self.recorder.writer.path, report_dir,
+                             records=self.recorder.memory)
         print(f"END step={step} sim_time_s={sim_s:.6f} wall_time_s={wall_s:.3f}"
               f" reason={conductor.end_reason}", flush=True)
 
