@@ -5,7 +5,7 @@ is written anywhere else.
 
 Lockstep kinds:
 - ``PER_STEP``: the publisher sends exactly one message every step, stamped with the step
-  time. A consumer waits for it before stepping (DESIGN.md: "a participant that receives
+  time. A consumer waits for it before stepping (docs/design.md: "a participant that receives
   tick k+1 before all its step-k inputs waits for them").
 - ``SPORADIC``: zero or more messages per step (commands published on change, sensors at
   their own rates, events). A consumer applies every message stamped within the previous

@@ -6,7 +6,7 @@ are lists. A ``std_msgs/Header`` is ``{"stamp": t_ns, "frame_id": str}`` with ``
 integer nanoseconds of sim time. ``hybrid_sitl.nodes.convert`` maps these to and from ROS
 messages; ``hybrid_sitl.io.bags`` serialises them.
 
-Lockstep semantics (DESIGN.md "Time and lockstep"): at step k (time t_k = k * step_ns) a
+Lockstep semantics (docs/design.md "Time and lockstep"): at step k (time t_k = k * step_ns) a
 component receives every message its inputs carried with a stamp in (t_{k-2}, t_{k-1}]
 (i.e. everything published during step k-1), ordered by (stamp, arrival within one
 publisher), and returns its step-k outputs. At k = 0 every input list is empty.

@@ -1,4 +1,5 @@
-"""The lockstep protocol for one participant (DESIGN.md "Time and lockstep").
+"""The lockstep protocol for one participant in its own process (docs/design.md "Time and
+lockstep": an isolated node; the container steps its nodes with engine/stepper.py).
 
 Step k, for every participant:
 1. wait for tick k on ``/clock`` (t_k) and for every PER_STEP input stamped t_{k-1};

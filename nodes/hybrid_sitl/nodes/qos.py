@@ -1,4 +1,4 @@
-"""QoS profiles of the lockstep graph (DESIGN.md: everything RELIABLE in lockstep)."""
+"""QoS profiles of the lockstep graph (docs/design.md: everything RELIABLE in lockstep)."""
 
 from __future__ import annotations
 
