@@ -18,7 +18,7 @@ import numpy as np
 
 from hybrid_sitl.models.errors import require, require_non_negative, require_positive
 
-__all__ = ["Parachute", "ParachuteParams", "drag_force_n", "terminal_speed"]
+__all__ = ["Parachute", "ParachuteParams", "drag_area_m2", "drag_force_n", "terminal_speed"]
 
 
 @dataclass(frozen=True, slots=True)
@@ -61,17 +61,22 @@ class Parachute:
         """Cd*S at ``t_s``: 0 before deploy + lag, linear ramp over the inflation time."""
         if self.deploy_time_s is None:
             return 0.0
-        p = self.params
-        since = t_s - self.deploy_time_s - p.deploy_lag_s
-        if since < 0.0:
-            return 0.0
-        if p.inflation_time_s <= 0.0 or since >= p.inflation_time_s:
-            return p.cd_s_m2
-        return p.cd_s_m2 * since / p.inflation_time_s
+        return drag_area_m2(self.params, self.deploy_time_s, t_s)
 
     def inflated(self, t_s: float) -> bool:
         """True once the canopy has reached its full drag area."""
         return self.deploy_time_s is not None and self.drag_area_m2(t_s) >= self.params.cd_s_m2
+
+
+def drag_area_m2(params: ParachuteParams, deploy_time_s: float, t_s: float) -> float:
+    """Cd*S at ``t_s`` of a canopy deployed at ``deploy_time_s``: 0 before deploy + lag,
+    then a linear ramp over the inflation time."""
+    since = t_s - deploy_time_s - params.deploy_lag_s
+    if since < 0.0:
+        return 0.0
+    if params.inflation_time_s <= 0.0 or since >= params.inflation_time_s:
+        return params.cd_s_m2
+    return params.cd_s_m2 * since / params.inflation_time_s
 
 
 def drag_force_n(cd_s_m2: float, density_kg_m3: float, velocity_air_m_s: np.ndarray
