@@ -13,11 +13,19 @@ MSGS := $(wildcard hybrid_msgs/msg/*.msg hybrid_msgs/srv/*.srv) hybrid_msgs/CMak
 PKG := nodes/setup.py nodes/setup.cfg nodes/package.xml
 WITH_WS := source ros2_ws/install/setup.bash &&
 PYTEST_ARGS ?=
+# the compiled 6-DOF kernel (models/dynamics/compiled.py): no FP contraction, no fast-math, no
+# pow(x, 2) -> x * x (libm's pow, as CPython's float **, differs from x * x in the last bit), so
+# that it gives the interpreted path's bits
+KERNEL_DIR := nodes/hybrid_sitl/models/dynamics
+KERNEL_C := $(KERNEL_DIR)/_kernel6.c
+KERNEL_STAMP := $(KERNEL_DIR)/.kernel6.stamp
+KERNEL_CFLAGS := -O2 -fPIC -shared -std=c11 -Wall -ffp-contract=off -fno-fast-math -fno-builtin-pow
 
-.PHONY: all setup run test test-fast lint bench lock clean
+.PHONY: all setup kernel run test test-fast lint bench lock clean
 
 all: setup
-setup: $(WS_STAMP)
+setup: $(WS_STAMP) $(KERNEL_STAMP)
+kernel: $(KERNEL_STAMP)
 
 $(VENV_STAMP): requirements.lock
 	@echo "== creating $(VENV) with $(PYTHON)"
@@ -33,6 +41,12 @@ $(WS_STAMP): $(VENV_STAMP) $(MSGS) $(PKG)
 	  AMENT_PREFIX_PATH="$(CURDIR)/$(VENV)" CMAKE_PREFIX_PATH="$(CURDIR)/$(VENV)" && \
 	  colcon --log-base log build --symlink-install --event-handlers console_cohesion- \
 	    --cmake-args -DPython3_EXECUTABLE="$(CURDIR)/$(PY)" -DBUILD_TESTING=OFF
+	touch $@
+
+$(KERNEL_STAMP): $(KERNEL_C) $(VENV_STAMP) Makefile
+	@echo "== compiling the 6-DOF kernel"
+	$(CC) $(KERNEL_CFLAGS) -I"$$($(PY) -c 'import sysconfig; print(sysconfig.get_paths()["include"])')" \
+	  $(KERNEL_C) -o "$(KERNEL_DIR)/_kernel6$$($(PY) -c 'import sysconfig; print(sysconfig.get_config_var("EXT_SUFFIX"))')" -lm
 	touch $@
 
 run: setup
@@ -54,4 +68,4 @@ lock: $(VENV_STAMP)
 	$(PY) ros2_ws/tools/lock.py > requirements.lock
 
 clean:
-	rm -rf ros2_ws/build ros2_ws/install ros2_ws/log
+	rm -rf ros2_ws/build ros2_ws/install ros2_ws/log $(KERNEL_STAMP) $(KERNEL_DIR)/_kernel6.*.so

@@ -69,8 +69,12 @@ class TabulatedAero:
         self.cd_off = [params.drag_multiplier * c for c in params.cd_power_off]
         self.s_ref = params.reference_area_m2
         self.d = params.body_diameter_m
+        d = self.d
+        # d^2 C / 2: with q S / V these give the damping terms q S d C (d / (2 V))
+        self.pitch_term = d * d * params.pitch_damping_cmq / 2.0
+        self.roll_term = d * d * params.roll_damping_clp / 2.0
 
-    def _exact_sums(self, mach: float) -> tuple[float, float, float]:
+    def exact_sums(self, mach: float) -> tuple[float, float, float]:
         """The three sums at one Mach number, from the models (not the grid)."""
         if self.table_mode:
             cn, cp = cn_alpha_cp(self.p, mach)
@@ -79,14 +83,14 @@ class TabulatedAero:
         return (sum(c for _, c, _ in comps), sum(c * x for _, c, x in comps),
                 sum(c * x * x for _, c, x in comps))
 
-    def _row(self, i: int) -> tuple[float, float, float]:
+    def row(self, i: int) -> tuple[float, float, float]:
         row = self._rows[i]
         if row is None:
             m = self.grid[i]
             if self.table_mode:   # CN and CP each linear in Mach: interpolate them, not sums
                 row = (*cn_alpha_cp(self.p, m), 0.0)
             else:
-                row = self._exact_sums(m)
+                row = self.exact_sums(m)
             self._rows[i] = row
         return row
 
@@ -94,9 +98,9 @@ class TabulatedAero:
         """sum CN_alpha, sum CN_alpha X, sum CN_alpha X^2 over the components at ``mach``."""
         grid = self.grid
         if mach >= grid[-1]:
-            return self._exact_sums(mach)
+            return self.exact_sums(mach)
         i = max(bisect.bisect_right(grid, mach) - 1, 0)
-        a, b = self._row(i), self._row(i + 1)
+        a, b = self.row(i), self.row(i + 1)
         f = (mach - grid[i]) / (grid[i + 1] - grid[i])
         if self.table_mode:
             cn = a[0] + f * (b[0] - a[0])
@@ -127,10 +131,7 @@ class TabulatedAero:
         cd_x = self.cd_mach
         cd_y = self.cd_on if motor_on else self.cd_off
         cd_lo, cd_hi, cd_first, cd_last = cd_x[0], cd_x[-1], cd_y[0], cd_y[-1]
-        s_ref, d = self.s_ref, self.d
-        # d^2 C / 2: with q S / V these give the damping terms q S d C (d / (2 V))
-        pitch = d * d * self.p.pitch_damping_cmq / 2.0
-        roll = d * d * self.p.roll_damping_clp / 2.0
+        s_ref, pitch, roll = self.s_ref, self.pitch_term, self.roll_term
         sums = self.sums
         sqrt = math.sqrt
         bisect_right = bisect.bisect_right

@@ -59,6 +59,12 @@ class HeldInputs:
     mass: MassState = field(compare=False)
     body: BodyMass = field(compare=False)
 
+    @property
+    def force_flu_n(self) -> Vec3:
+        """Thrust plus the ACS force, FLU [N]."""
+        fx, fy, fz = self.acs_force_flu_n
+        return self.thrust_n + fx, fy, fz
+
     def chute_area_m2(self, t_s: float) -> float:
         """Total drag area of the deployed canopies at ``t_s`` [m^2]."""
         return sum(drag_area_m2(p, t0, t_s) for p, t0 in self.chutes)
@@ -105,8 +111,7 @@ class VehicleLoads:
     def bind(self, held: HeldInputs) -> Loads:
         """``loads(t, y)`` with ``held`` bound (module docstring)."""
         m = held.body.mass_kg
-        fx0, fy0, fz0 = held.thrust_n + held.acs_force_flu_n[0], held.acs_force_flu_n[1], \
-            held.acs_force_flu_n[2]
+        fx0, fy0, fz0 = held.force_flu_n
         mx0, my0, mz0 = held.acs_moment_flu_nm
         air = self.air.at
         grav = self.gravity
