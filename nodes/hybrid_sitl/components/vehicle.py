@@ -140,6 +140,8 @@ class Vehicle(Component):
         self._events: list[tuple[str, str]] = []
         self._sensor_msgs: dict[str, list[dict[str, Any]]] = {
             topics.IMU: [], topics.BARO: [], topics.GPS: []}
+        self._deployed = 0
+        self._held_key: tuple[object, ...] | None = None
         self._hold()
 
     def _warn_if_unstable(self) -> None:
@@ -210,7 +212,12 @@ class Vehicle(Component):
             self._deploy(int(cmd.get("stage", 0)), ns_to_s(int(cmd["header"]["stamp"])))
 
     def _hold(self) -> None:
-        """This step's held inputs into the dynamics (a no-op when unchanged)."""
+        """This step's held inputs into the dynamics (nothing to do when unchanged)."""
+        key = (self._thrust_n, self._acs, self._mass_key, self._motor_on(), self._deployed,
+               self.on_rail, self.launched)
+        if key == self._held_key:
+            return
+        self._held_key = key
         chutes = tuple((c.params, c.deploy_time_s) for c in self._chutes.values()
                        if c is not None and c.deploy_time_s is not None)
         self.held = HeldInputs(self._thrust_n, self._acs[0], self._acs[1], self._mass_key,
@@ -232,6 +239,7 @@ class Vehicle(Component):
         if chute is None or chute.deployed or self.landed:
             return
         chute.deploy(t_s)
+        self._deployed += 1
         name = "DROGUE_DEPLOYED" if stage == DROGUE else "MAIN_DEPLOYED"
         pose = self._pose()
         self._event(name, t_s, pose[2], _norm(pose[3:6]))
@@ -346,7 +354,7 @@ class Vehicle(Component):
         dyn = self.dynamics
         pose = dyn.pose(dyn.state)
         accel = (0.0, 0.0, 0.0) if self.landed else dyn.acceleration_enu(t_s)
-        return pose, accel, self.loads.environment(t_s, pose, self.held)
+        return pose, accel, dyn.environment(t_s, pose, self.held)
 
     def _sample_sensors(self, t_ns: int, truth: tuple[Pose, Vec3, Environment]) -> None:
         pose, (ax, ay, az), env = truth

@@ -28,7 +28,7 @@ import numpy as np
 from hybrid_sitl.models.aero import AeroParams, cn_alpha_cp
 from hybrid_sitl.models.barrowman import barrowman_components
 
-__all__ = ["BoundAero", "TabulatedAero"]
+__all__ = ["BoundAero", "TabulatedAero", "alpha_total_rad"]
 
 GRID_STEP_MACH = 0.005
 _ZERO6 = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
@@ -49,6 +49,11 @@ def _interp(xs: list[float], ys: list[float], x: float) -> float:
     i = bisect.bisect_right(xs, x) - 1
     a = ys[i]
     return a + (x - xs[i]) / (xs[i + 1] - xs[i]) * (ys[i + 1] - a)
+
+
+def alpha_total_rad(vx: float, vy: float, vz: float, speed: float) -> float:
+    """Total angle of attack of the air velocity (FLU) of magnitude ``speed`` (0 at rest)."""
+    return math.atan2(math.hypot(vy, vz), vx) if speed >= 1e-6 else 0.0
 
 
 class TabulatedAero:
@@ -117,8 +122,7 @@ class TabulatedAero:
         cd = _interp(self.cd_mach, self.cd_on if motor_on else self.cd_off, mach)
         c0, c1, _ = self.sums(mach)
         cp = c1 / c0 if c0 != 0.0 else cg
-        alpha = math.atan2(math.hypot(vy, vz), vx) if speed >= 1e-6 else 0.0
-        return mach, alpha, cd, cp, (cp - cg) / self.d
+        return mach, alpha_total_rad(vx, vy, vz, speed), cd, cp, (cp - cg) / self.d
 
     def loads(self, vx: float, vy: float, vz: float, wx: float, wy: float, wz: float,
               rho: float, sound: float, cg: float, motor_on: bool

@@ -27,7 +27,7 @@
 typedef struct {
     PyObject_HEAD
     /* atmosphere */
-    double site, r_earth, gas, g_over_r, gamma_r, max_alt, top_sound;
+    double site, r_earth, gas, g_over_r, gamma_r, max_alt, top_sound, top_temperature;
     int n_layers;
     double bases[MAX_LAYERS], lapse[MAX_LAYERS], t_base[MAX_LAYERS], p_base[MAX_LAYERS];
     /* gravity */
@@ -41,7 +41,7 @@ typedef struct {
     PyObject *fill_row, *exact_sums;
     int n_cd;
     double cd_x[MAX_CD], cd_on[MAX_CD], cd_off[MAX_CD];
-    double s_ref, pitch, roll;
+    double s_ref, d, pitch, roll;
     /* held inputs */
     double m, in[9], inv[9], f0[3], m0[3], cg;
     int motor_on, on_rail, n_chutes;
@@ -99,20 +99,14 @@ static int sums(Kernel *k, double mach, double *c0, double *c1, double *c2) {
     return 0;
 }
 
+static double drag_coefficient(Kernel *k, double mach);
+
 static int aero(Kernel *k, double vx, double vy, double vz, double wx, double wy, double wz,
                 double rho, double sound, double out[6]) {
     double speed = sqrt(vx * vx + vy * vy + vz * vz);
     if (speed < 1e-6) { for (int i = 0; i < 6; i++) out[i] = 0.0; return 0; }
     double mach = speed / sound;
-    const double *cd_y = k->motor_on ? k->cd_on : k->cd_off;
-    int n = k->n_cd;
-    double cd;
-    if (mach <= k->cd_x[0]) cd = cd_y[0];
-    else if (mach >= k->cd_x[n - 1]) cd = cd_y[n - 1];
-    else {
-        Py_ssize_t i = bisect_right(k->cd_x, n, mach) - 1;
-        cd = cd_y[i] + (mach - k->cd_x[i]) / (k->cd_x[i + 1] - k->cd_x[i]) * (cd_y[i + 1] - cd_y[i]);
-    }
+    double cd = drag_coefficient(k, mach);
     double c0, c1, c2;
     if (sums(k, mach, &c0, &c1, &c2) < 0) return -1;
     double cg = k->cg;
@@ -128,9 +122,9 @@ static int aero(Kernel *k, double vx, double vy, double vz, double wx, double wy
     return 0;
 }
 
-static void air(Kernel *k, double height, double *rho, double *sound) {
+static void air(Kernel *k, double height, double *rho, double *sound, double *pressure) {
     double z = k->site + height;
-    if (z > k->max_alt) { *rho = 0.0; *sound = k->top_sound; return; }
+    if (z > k->max_alt) { *rho = 0.0; *sound = k->top_sound; *pressure = 0.0; return; }
     double h = k->r_earth * z / (k->r_earth + z);
     int i = (int)bisect_right(k->bases, k->n_layers, h) - 1;
     if (i < 0) i = 0;
@@ -139,45 +133,71 @@ static void air(Kernel *k, double height, double *rho, double *sound) {
     else { t = tb + lapse * dh; p = k->p_base[i] * pow(t / tb, -k->g_over_r / lapse); }
     *rho = p / (k->gas * t);
     *sound = sqrt(k->gamma_r * t);
+    *pressure = p;
+}
+
+static double gravity(Kernel *k, double z) {
+    if (k->g_constant) return k->g0;
+    double r = k->g_radius;
+    return k->g0 * pow(r / (r + (k->site + z)), 2.0);
+}
+
+static double chute_area(Kernel *k, double t) {
+    double cds = 0.0;
+    for (int i = 0; i < k->n_chutes; i++) {
+        const double *c = k->chute[i];
+        double since = t - c[3] - c[1], area;
+        if (since < 0.0) area = 0.0;
+        else if (c[2] <= 0.0 || since >= c[2]) area = c[0];
+        else area = c[0] * since / c[2];
+        cds = cds + area;
+    }
+    return cds;
+}
+
+/* models/frames.py rotation_entries */
+static void rotation(const double *q, double r[9]) {
+    double qw = q[0], qx = q[1], qy = q[2], qz = q[3];
+    r[0] = 1.0 - 2.0 * (qy * qy + qz * qz); r[1] = 2.0 * (qx * qy - qw * qz);
+    r[2] = 2.0 * (qx * qz + qw * qy); r[3] = 2.0 * (qx * qy + qw * qz);
+    r[4] = 1.0 - 2.0 * (qx * qx + qz * qz); r[5] = 2.0 * (qy * qz - qw * qx);
+    r[6] = 2.0 * (qx * qz - qw * qy); r[7] = 2.0 * (qy * qz + qw * qx);
+    r[8] = 1.0 - 2.0 * (qx * qx + qy * qy);
+}
+
+/* the cd of TabulatedAero's tables at a Mach number (aero_tables._interp) */
+static double drag_coefficient(Kernel *k, double mach) {
+    const double *cd_y = k->motor_on ? k->cd_on : k->cd_off;
+    int n = k->n_cd;
+    if (mach <= k->cd_x[0]) return cd_y[0];
+    if (mach >= k->cd_x[n - 1]) return cd_y[n - 1];
+    Py_ssize_t i = bisect_right(k->cd_x, n, mach) - 1;
+    return cd_y[i] + (mach - k->cd_x[i]) / (k->cd_x[i + 1] - k->cd_x[i]) * (cd_y[i + 1] - cd_y[i]);
 }
 
 /* models/loads.py VehicleLoads.bind's loads(t, y) */
 static int loads(Kernel *k, double t, const double *y, double out[6]) {
     double z = y[2], vx = y[3], vy = y[4], vz = y[5];
-    double qw = y[6], qx = y[7], qy = y[8], qz = y[9];
-    double rho, sound;
-    air(k, z, &rho, &sound);
-    double g;
-    if (k->g_constant) g = k->g0;
-    else { double r = k->g_radius; g = k->g0 * pow(r / (r + (k->site + z)), 2.0); }
-    double r00 = 1.0 - 2.0 * (qy * qy + qz * qz), r01 = 2.0 * (qx * qy - qw * qz),
-           r02 = 2.0 * (qx * qz + qw * qy), r10 = 2.0 * (qx * qy + qw * qz),
-           r11 = 1.0 - 2.0 * (qx * qx + qz * qz), r12 = 2.0 * (qy * qz - qw * qx),
-           r20 = 2.0 * (qx * qz - qw * qy), r21 = 2.0 * (qy * qz + qw * qx),
-           r22 = 1.0 - 2.0 * (qx * qx + qy * qy);
+    double rho, sound, pressure, r[9];
+    air(k, z, &rho, &sound, &pressure);
+    double g = gravity(k, z);
+    rotation(y + 6, r);
     double fx = k->f0[0], fy = k->f0[1], fz = k->f0[2];
     double mx = k->m0[0], my = k->m0[1], mz = k->m0[2];
-    if (k->has_aero) {
+    if (k->has_aero) {   /* to_body: R^T v */
         double a[6];
-        double bx = r00 * vx + r10 * vy + r20 * vz, by = r01 * vx + r11 * vy + r21 * vz,
-               bz = r02 * vx + r12 * vy + r22 * vz;
+        double bx = r[0] * vx + r[3] * vy + r[6] * vz, by = r[1] * vx + r[4] * vy + r[7] * vz,
+               bz = r[2] * vx + r[5] * vy + r[8] * vz;
         if (aero(k, bx, by, bz, y[10], y[11], y[12], rho, sound, a) < 0) return -1;
         fx = fx + a[0]; fy = fy + a[1]; fz = fz + a[2];
         if (k->moments) { mx = mx + a[3]; my = my + a[4]; mz = mz + a[5]; }
     }
-    double ex = r00 * fx + r01 * fy + r02 * fz, ey = r10 * fx + r11 * fy + r12 * fz,
-           ez = r20 * fx + r21 * fy + r22 * fz;
+    /* to_world: R f */
+    double ex = r[0] * fx + r[1] * fy + r[2] * fz, ey = r[3] * fx + r[4] * fy + r[5] * fz,
+           ez = r[6] * fx + r[7] * fy + r[8] * fz;
     ez = ez - k->m * g;
     if (k->n_chutes) {
-        double cds = 0.0;
-        for (int i = 0; i < k->n_chutes; i++) {
-            const double *c = k->chute[i];
-            double since = t - c[3] - c[1], area;
-            if (since < 0.0) area = 0.0;
-            else if (c[2] <= 0.0 || since >= c[2]) area = c[0];
-            else area = c[0] * since / c[2];
-            cds = cds + area;
-        }
+        double cds = chute_area(k, t);
         if (cds > 0.0) {
             double kk = 0.5 * rho * cds * sqrt(vx * vx + vy * vy + vz * vz);
             ex = ex - kk * vx; ey = ey - kk * vy; ez = ez - kk * vz;
@@ -285,6 +305,49 @@ static PyObject *k_rk4(Kernel *k, PyObject *const *args, Py_ssize_t nargs) {
     return out;
 }
 
+/* environment(t, y) -> (pressure, density, temperature, sound, gravity, R (9 entries),
+ * air velocity FLU (3), speed, mach, cd, cp, static margin, chute area); the aero entries
+ * are None without aero (models/loads.py VehicleLoads.environment in still air, and
+ * aero_tables.TabulatedAero.coefficients but for the angle of attack) */
+static PyObject *k_environment(Kernel *k, PyObject *const *args, Py_ssize_t nargs) {
+    if (nargs != 2) { PyErr_SetString(PyExc_TypeError, "environment(t, y)"); return NULL; }
+    double t = PyFloat_AsDouble(args[0]), y[NY], v[23];
+    if (t == -1.0 && PyErr_Occurred()) return NULL;
+    if (floats(args[1], y, NY, "y") < 0) return NULL;
+    double rho, sound, pressure, r[9];
+    air(k, y[2], &rho, &sound, &pressure);
+    v[0] = pressure; v[1] = rho;
+    v[2] = rho == 0.0 ? k->top_temperature : sound * sound / k->gamma_r;
+    v[3] = sound; v[4] = gravity(k, y[2]);
+    rotation(y + 6, r);
+    for (int i = 0; i < 9; i++) v[5 + i] = r[i];
+    double vx = y[3], vy = y[4], vz = y[5];
+    double bx = r[0] * vx + r[3] * vy + r[6] * vz, by = r[1] * vx + r[4] * vy + r[7] * vz,
+           bz = r[2] * vx + r[5] * vy + r[8] * vz;
+    v[14] = bx; v[15] = by; v[16] = bz;
+    int n = 17;
+    if (k->has_aero) {
+        double speed = sqrt(bx * bx + by * by + bz * bz), mach = speed / sound, c0, c1, c2;
+        double cd = drag_coefficient(k, mach);
+        if (sums(k, mach, &c0, &c1, &c2) < 0) return NULL;
+        double cp = c0 != 0.0 ? c1 / c0 : k->cg;
+        v[17] = speed; v[18] = mach; v[19] = cd; v[20] = cp; v[21] = (cp - k->cg) / k->d;
+        n = 22;
+    }
+    double area = k->n_chutes ? chute_area(k, t) : 0.0;
+    PyObject *out = PyTuple_New(23);
+    if (out == NULL) return NULL;
+    for (int i = 0; i < 23; i++) {
+        PyObject *f;
+        if (i == 22) f = PyFloat_FromDouble(area);
+        else if (i >= n) { f = Py_None; Py_INCREF(f); }
+        else f = PyFloat_FromDouble(v[i]);
+        if (f == NULL) { Py_DECREF(out); return NULL; }
+        PyTuple_SET_ITEM(out, i, f);
+    }
+    return out;
+}
+
 /* hold(mass, inertia9, inverse9, force3, moment3, cg, motor_on, chutes, on_rail, dir3) */
 static PyObject *k_hold(Kernel *k, PyObject *args) {
     PyObject *in, *inv, *f0, *m0, *chutes, *dir;
@@ -330,15 +393,18 @@ static int list_into(PyObject *seq, double *out, int max, int *n, const char *wh
 
 /* Kernel(atmosphere, gravity, aero or None, moments)
  *   atmosphere = (site, r_earth, gas, g_over_r, gamma_r, max_alt, top_sound,
- *                 bases, lapse, t_base, p_base)
+ *                 top_temperature, bases, lapse, t_base, p_base)
  *   gravity = (constant, g0, radius)
- *   aero = (grid, table_mode, cd_mach, cd_on, cd_off, s_ref, pitch, roll, fill_row, exact) */
+ *   aero = (grid, table_mode, cd_mach, cd_on, cd_off, s_ref, d, pitch, roll, fill_row,
+ *           exact) */
 static int k_init(Kernel *k, PyObject *args, PyObject *kw) {
+    (void)kw;
     PyObject *atm, *grav, *aero_p, *bases, *lapse, *tb, *pb;
     int moments, n2, n3, n4;
     if (!PyArg_ParseTuple(args, "OOOp", &atm, &grav, &aero_p, &moments)) return -1;
-    if (!PyArg_ParseTuple(atm, "dddddddOOOO", &k->site, &k->r_earth, &k->gas, &k->g_over_r,
-                          &k->gamma_r, &k->max_alt, &k->top_sound, &bases, &lapse, &tb, &pb))
+    if (!PyArg_ParseTuple(atm, "ddddddddOOOO", &k->site, &k->r_earth, &k->gas, &k->g_over_r,
+                          &k->gamma_r, &k->max_alt, &k->top_sound, &k->top_temperature,
+                          &bases, &lapse, &tb, &pb))
         return -1;
     if (list_into(bases, k->bases, MAX_LAYERS, &k->n_layers, "bases") < 0
         || list_into(lapse, k->lapse, MAX_LAYERS, &n2, "lapse") < 0
@@ -355,8 +421,8 @@ static int k_init(Kernel *k, PyObject *args, PyObject *kw) {
     if (!k->has_aero) return 0;
     PyObject *grid, *cdm, *cdon, *cdoff, *fill, *exact;
     int nm, non, noff;
-    if (!PyArg_ParseTuple(aero_p, "OpOOOdddOO", &grid, &k->table_mode, &cdm, &cdon, &cdoff,
-                          &k->s_ref, &k->pitch, &k->roll, &fill, &exact))
+    if (!PyArg_ParseTuple(aero_p, "OpOOOddddOO", &grid, &k->table_mode, &cdm, &cdon, &cdoff,
+                          &k->s_ref, &k->d, &k->pitch, &k->roll, &fill, &exact))
         return -1;
     if (list_into(cdm, k->cd_x, MAX_CD, &nm, "cd_mach") < 0
         || list_into(cdon, k->cd_on, MAX_CD, &non, "cd_on") < 0
@@ -385,6 +451,8 @@ static PyMethodDef k_methods[] = {
      "rates(t, y): the 13 rates of a pose y with the held inputs"},
     {"rk4", (PyCFunction)(void (*)(void))k_rk4, METH_FASTCALL,
      "rk4(t, y, dt, k1): one RK4 substep (unprojected), k1 the first stage or None"},
+    {"environment", (PyCFunction)(void (*)(void))k_environment, METH_FASTCALL,
+     "environment(t, y): air, gravity, rotation, air velocity and aero coefficients"},
     {"hold", (PyCFunction)k_hold, METH_VARARGS, "hold(...): one bus step's held inputs"},
     {NULL, NULL, 0, NULL},
 };

@@ -26,7 +26,7 @@ from abc import ABC, abstractmethod
 from collections.abc import Sequence
 from typing import ClassVar, Generic, NamedTuple, Protocol, TypeVar
 
-from hybrid_sitl.models.loads import HeldInputs, VehicleLoads
+from hybrid_sitl.models.loads import Environment, HeldInputs, VehicleLoads
 
 __all__ = ["Dynamics", "InternalLoad", "Pose"]
 
@@ -114,6 +114,10 @@ class Dynamics(ABC, Generic[S]):
     @abstractmethod
     def acceleration_enu(self, t_s: float) -> Vec3:
         """The CG's acceleration at ``(t_s, self.state)`` [m/s^2]."""
+
+    def environment(self, t_s: float, pose: Pose, held: HeldInputs) -> Environment:
+        """What the sensors and messages see at ``pose`` (``VehicleLoads.environment``)."""
+        return self.loads.environment(t_s, pose, held)
 
     def rail_exit(self, before: S, after: S, length_m: float, dt_s: float) -> float | None:
         """Fraction of the substep at which the CG passed the rail's end, or None."""

@@ -29,7 +29,7 @@ from hybrid_sitl.models import rail
 from hybrid_sitl.models.dynamics import compiled
 from hybrid_sitl.models.dynamics.base import Dynamics, InternalLoad, Pose, Vec3
 from hybrid_sitl.models.integrator import Rk4
-from hybrid_sitl.models.loads import HeldInputs, VehicleLoads
+from hybrid_sitl.models.loads import Environment, HeldInputs, VehicleLoads
 from hybrid_sitl.models.rigid_body import RigidBodyState, projected_packed, rates_6dof
 
 __all__ = ["RigidBody6"]
@@ -126,6 +126,11 @@ class RigidBody6(Dynamics[Pose]):
         y = self.state if not self.internal else [*self.state, *self.internal_state]
         r = self._rk4.rate(t_s, y)
         return r[3], r[4], r[5]
+
+    def environment(self, t_s: float, pose: Pose, held: HeldInputs) -> Environment:
+        if self._kernel is not None:
+            return self._kernel.environment(t_s, pose)
+        return self.loads.environment(t_s, pose, held)
 
     def rail_exit(self, before: Pose, after: Pose, length_m: float, dt_s: float
                   ) -> float | None:
