@@ -9,15 +9,17 @@ as ours has none. Ours is a real batch run (``hybrid_sitl.engine.batch.run_batch
 flight computer at 200 Hz (bus step 5 ms), the ``motor`` in ``thrust_curve`` mode and the
 ``vehicle`` with its IMU, barometer and GPS feeding the FC: the FC counts down, fires the
 igniter, the motor lights 0.1 s later and the run ends at the vehicle's APOGEE event. Our
-times are counted from the motor's ignition. Timing is best of three; RocketPy's includes
-building its Functions, ours building the components (from the scenario dict) and the
-countdown on the pad (1.1 s of simulated time before ignition).
+times are counted from the motor's ignition. RocketPy's timing includes building its
+Functions, ours building the components (from the scenario dict) and the countdown on the
+pad (1.1 s of simulated time before ignition).
 
 Run: ``PYTHONPATH=nodes python bench/vs_rocketpy.py`` prints apogee, apogee time, maximum
-speed, rail-exit speed, both wall times and their ratio, then where our time goes (one more
+speed and rail-exit speed of both; the wall times of five alternating rounds (their ranges
+and the range of the ratio; timing includes building); then where our time goes (one more
 run with each component's step timed: flight computer, motor, vehicle, and the engine loop
-with its records and the summary), then the share of the physics and the engine's floor
-(``floor_times``). ``tests/validation/
+with its records and the summary), then the share of the vehicle's dynamics and the engine's
+floor (``floor_times``). The vehicle runs its compiled kernel when it is built (``make
+setup``; ``HYBRID_SITL_INTERPRETED=1`` for the interpreted path). ``tests/validation/
 test_rocketpy_crosscheck.py`` imports this module for the same two flights.
 """
 
@@ -252,36 +254,39 @@ def component_times(step_s: float = 0.005, substep_s: float = 0.005) -> dict[str
 def floor_times(step_s: float = 0.005, substep_s: float = 0.005) -> dict[str, float]:
     """What the target is up against, from two more runs (best of three each):
 
-    - ``physics``: seconds spent in the vehicle's RK4 rate evaluations (every force and
-      moment model: atmosphere, aero tables, gravity, rail, rigid body) in one run;
+    - ``physics``: seconds spent in the vehicle's dynamics (``models.dynamics.RigidBody6``:
+      its RK4 substeps, the acceleration for the IMU and the environment for the sensors
+      and messages; every force and moment model: atmosphere, aero tables, gravity, rail,
+      rigid body) in one run, compiled or interpreted as the run is;
     - ``engine floor``: the batch engine, its records and the summary with each component's
       recorded outputs replayed instead of computed (the cost of the message traffic
       alone, without any component work).
     """
-    from hybrid_sitl.components import vehicle
+    from hybrid_sitl.models.dynamics import RigidBody6
 
     spent = [0.0]
-    rates = vehicle.Vehicle._rates_6dof
+    methods = {name: getattr(RigidBody6, name)
+               for name in ("step", "acceleration_enu", "environment")}
 
-    def timed_rates(self: Any) -> Any:
-        f = rates(self)
-
-        def timed(t: float, y: list[float]) -> Any:
+    def timed(method: Callable[..., Any]) -> Callable[..., Any]:
+        def call(*args: Any) -> Any:
             t0 = time.perf_counter()
-            r = f(t, y)
+            out = method(*args)
             spent[0] += time.perf_counter() - t0
-            return r
-        return timed
+            return out
+        return call
 
-    vehicle.Vehicle._rates_6dof = timed_rates
     physics = math.inf
     try:
+        for name, method in methods.items():
+            setattr(RigidBody6, name, timed(method))
         for _ in range(3):
             spent[0] = 0.0
             run_ours(step_s, substep_s)
             physics = min(physics, spent[0])
     finally:
-        vehicle.Vehicle._rates_6dof = rates
+        for name, method in methods.items():
+            setattr(RigidBody6, name, method)
 
     recorded: dict[str, list[Any]] = {}
 
@@ -305,18 +310,35 @@ def floor_times(step_s: float = 0.005, substep_s: float = 0.005) -> dict[str, fl
     return {"physics": physics, "engine floor": floor}
 
 
-def main() -> None:
-    """Fly both and print the comparison and the wall times (best of three each)."""
-    rp = min((run_rocketpy() for _ in range(3)), key=lambda r: r.wall_s)
+def _span(xs: list[float]) -> str:
+    return f"{min(xs):.3f}-{max(xs):.3f}"
+
+
+def main(rounds: int = 5) -> None:
+    """Fly both and print the comparison, then the wall times of ``rounds`` alternating
+    runs of each (their ranges, and the range of the ratio within each round), where our
+    time goes and the floors."""
+    from hybrid_sitl.models.dynamics import compiled
+
+    path = "compiled kernel" if compiled.available() else "interpreted (no kernel)"
+    print(f"vehicle dynamics: {path}")
+    rp = run_rocketpy()
     for step_s, substep_s in ((0.005, 0.005), (0.005, 0.001)):
-        ours = min((run_ours(step_s, substep_s) for _ in range(3)), key=lambda r: r.wall_s)
+        ours = run_ours(step_s, substep_s)
         print(f"\nbus step {step_s * 1e3:g} ms, RK4 substep {substep_s * 1e3:g} ms")
         print(f"{'':24s}{'RocketPy':>12s}{'ours':>12s}{'diff %':>9s}")
         for name in ("apogee_m", "apogee_time_s", "max_speed_m_s", "rail_exit_speed_m_s"):
             a, b = getattr(rp, name), getattr(ours, name)
             print(f"{name:24s}{a:12.3f}{b:12.3f}{100 * (b - a) / a:9.3f}")
-        print(f"{'wall_s':24s}{rp.wall_s:12.3f}{ours.wall_s:12.3f}")
-        print(f"ratio ours/RocketPy wall time: {ours.wall_s / rp.wall_s:.3f}")
+    walls_rp, walls_ours = [], []
+    for _ in range(rounds):
+        walls_rp.append(run_rocketpy().wall_s)
+        walls_ours.append(run_ours().wall_s)
+    ratios = [o / r for o, r in zip(walls_ours, walls_rp, strict=True)]
+    print(f"\nwall time over {rounds} alternating rounds (bus and substep 5 ms):")
+    print(f"  RocketPy {_span(walls_rp)} s, ours {_span(walls_ours)} s")
+    print(f"  ratio ours/RocketPy per round {_span(ratios)}, best against best "
+          f"{min(walls_ours) / min(walls_rp):.3f}")
     spent = component_times()
     total = spent.pop("run_batch")
     spent["engine, records, summary"] = total - sum(spent.values())
@@ -324,10 +346,11 @@ def main() -> None:
     for name, seconds in spent.items():
         print(f"  {name:26s}{seconds:8.3f} s {100 * seconds / total:5.1f} %")
     floor = floor_times()
-    print(f"\nphysics (the vehicle's RK4 rate evaluations): {floor['physics']:.3f} s, "
-          f"{floor['physics'] / rp.wall_s:.2f} x RocketPy's whole flight")
+    best_rp = min(walls_rp)
+    print(f"\nphysics (the vehicle's dynamics: RK4 substeps, IMU acceleration, environment): "
+          f"{floor['physics']:.3f} s, {floor['physics'] / best_rp:.2f} x RocketPy's flight")
     print(f"engine floor (outputs replayed, no component work): {floor['engine floor']:.3f} s, "
-          f"{floor['engine floor'] / rp.wall_s:.2f} x RocketPy")
+          f"{floor['engine floor'] / best_rp:.2f} x RocketPy")
 
 
 if __name__ == "__main__":

@@ -63,6 +63,7 @@ from typing import Any, ClassVar
 import numpy as np
 
 from hybrid_sitl import topics
+from hybrid_sitl.components import vehicle_messages as msgs
 from hybrid_sitl.components.base import Component, Inputs, Outputs, component_rng
 from hybrid_sitl.components.vehicle_params import ThrusterLayout, VehicleParams
 from hybrid_sitl.models import ground
@@ -178,17 +179,9 @@ class Vehicle(Component):
         except ParameterError:
             # a point mass on the axis (no propellant, zero dry inertia): keep it finite
             self._body = rb.BodyMass(ms.mass_kg, ms.inertia_flu_kg_m2 + 1e-9 * np.eye(3))
-        oxidiser = max(liquid, 0.0) + max(vapour, 0.0)
-        (ixx, ixy, ixz), (_, iyy, iyz), (_, _, izz) = ms.inertia_flu_kg_m2.tolist()
         # /vehicle/mass without its header: changes only here, published every step
-        self._mass_fields = {
-            "mass_kg": ms.mass_kg, "propellant_mass_kg": ms.propellant_mass_kg,
-            "oxidiser_mass_kg": oxidiser, "fuel_mass_kg": max(grain, 0.0),
-            "cg_from_nose_m": ms.cg_from_nose_m,
-            "ixx_kg_m2": ixx, "iyy_kg_m2": iyy, "izz_kg_m2": izz, "ixy_kg_m2": ixy,
-            "ixz_kg_m2": ixz, "iyz_kg_m2": iyz,
-            "liquid_column_length_m": ms.liquid_column_length_m,
-        }
+        self._mass_fields = msgs.mass_fields(ms, max(liquid, 0.0) + max(vapour, 0.0),
+                                             max(grain, 0.0))
 
     def _apply_inputs(self, inputs: Inputs) -> None:
         feed = _last(inputs, topics.FEED_STATE)
@@ -263,8 +256,8 @@ class Vehicle(Component):
 
     def step(self, t_ns: int, inputs: Inputs) -> Outputs:
         self._events = []
-        for msgs in self._sensor_msgs.values():
-            msgs.clear()
+        for samples in self._sensor_msgs.values():
+            samples.clear()
         self._apply_inputs(inputs)
         self._hold()
         t_s = ns_to_s(t_ns)
@@ -373,62 +366,18 @@ class Vehicle(Component):
 
     def _outputs(self, t_ns: int, truth: tuple[Pose, Vec3, Environment]) -> Outputs:
         pose, accel, env = truth
-        px, py, pz, vx, vy, vz, qw, qx, qy, qz, wx, wy, wz = pose
-        bx, by, bz = to_body(env.rotation, vx, vy, vz)
-        air = env.air
-        aero = env.aero
-        wind = env.wind_enu_m_s
-        ux, uy, uz = env.air_velocity_enu_m_s
-        airspeed = math.sqrt(ux * ux + uy * uy + uz * uz)
-        odom = {
-            "header": {"stamp": t_ns, "frame_id": "world"},
-            "child_frame_id": "base_link",
-            "pose": {"pose": {"position": {"x": px, "y": py, "z": pz},
-                              "orientation": {"x": qx, "y": qy, "z": qz, "w": qw}},
-                     "covariance": [0.0] * 36},
-            "twist": {"twist": {"linear": {"x": bx, "y": by, "z": bz},
-                                "angular": {"x": wx, "y": wy, "z": wz}},
-                      "covariance": [0.0] * 36},
-        }
-        travel = self.dynamics.rail_travel_m(pose)
         drogue, main = self._chutes[DROGUE], self._chutes[MAIN]
-        env_msg = {
-            "header": {"stamp": t_ns, "frame_id": "world"},
-            "altitude_agl_m": pz,
-            "altitude_asl_m": self.params.atmosphere.launch_altitude_m + pz,
-            "ambient_pressure_pa": air.pressure_pa,
-            "density_kg_m3": air.density_kg_m3,
-            "temperature_k": air.temperature_k,
-            "speed_of_sound_m_s": air.speed_of_sound_m_s,
-            "gravity_m_s2": env.gravity_m_s2,
-            "wind_east_m_s": wind[0],
-            "wind_north_m_s": wind[1],
-            "wind_up_m_s": wind[2],
-            "airspeed_m_s": airspeed,
-            "mach": airspeed / air.speed_of_sound_m_s,
-            "dynamic_pressure_pa": 0.5 * air.density_kg_m3 * airspeed * airspeed,
-            "angle_of_attack_rad": aero[1] if aero else 0.0,
-            "drag_coefficient": aero[2] if aero else 0.0,
-            "cp_from_nose_m": aero[3] if aero else math.nan,
-            "cg_from_nose_m": self._mass.cg_from_nose_m,
-            "static_margin_cal": aero[4] if aero else math.nan,
-            "thrust_n": self._thrust_n,
-            "acceleration_east_m_s2": accel[0],
-            "acceleration_north_m_s2": accel[1],
-            "acceleration_up_m_s2": accel[2],
-            "distance_along_rail_m": min(travel, self.params.rail.length_m),
-            "on_rail": self.on_rail,
-            "landed": self.landed,
-            "drogue_deployed": drogue is not None and drogue.deployed,
-            "main_deployed": main is not None and main.deployed,
-            "parachute_drag_area_m2": env.chute_area_m2,
-        }
-        out: Outputs = {topics.ODOM: [odom],
-                        topics.MASS: [{"header": {"stamp": t_ns, "frame_id": "base_link"},
-                                       **self._mass_fields}],
-                        topics.ENVIRONMENT: [env_msg]}
-        for name, msgs in self._sensor_msgs.items():
-            out[name] = list(msgs)
+        travel = min(self.dynamics.rail_travel_m(pose), self.params.rail.length_m)
+        out: Outputs = {
+            topics.ODOM: [msgs.odometry(t_ns, pose, env.rotation)],
+            topics.MASS: [{"header": {"stamp": t_ns, "frame_id": "base_link"},
+                           **self._mass_fields}],
+            topics.ENVIRONMENT: [msgs.environment(
+                t_ns, pose, accel, env, self.params.atmosphere.launch_altitude_m,
+                self._mass.cg_from_nose_m, self._thrust_n, travel, self.on_rail, self.landed,
+                drogue is not None and drogue.deployed, main is not None and main.deployed)]}
+        for name, samples in self._sensor_msgs.items():
+            out[name] = list(samples)
         out[topics.SIM_EVENTS] = [{"header": {"stamp": t_ns, "frame_id": ""}, "name": n,
                                    "detail": d} for n, d in self._events]
         return out
