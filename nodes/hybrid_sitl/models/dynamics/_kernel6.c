@@ -63,6 +63,11 @@ static int row(Kernel *k, Py_ssize_t i, double **out) {
     return 0;
 }
 
+static int index_error(void) {
+    PyErr_SetString(PyExc_IndexError, "list index out of range");
+    return -1;
+}
+
 /* bisect.bisect_right(xs, x): the first index whose value is > x */
 static Py_ssize_t bisect_right(const double *xs, Py_ssize_t n, double x) {
     Py_ssize_t lo = 0, hi = n;
@@ -84,6 +89,7 @@ static int sums(Kernel *k, double mach, double *c0, double *c1, double *c2) {
     }
     Py_ssize_t i = bisect_right(k->grid, n, mach) - 1;
     if (i < 0) i = 0;
+    if (i + 1 >= n) return index_error();   /* a NaN Mach number, as TabulatedAero.sums */
     double *a, *b;
     if (row(k, i, &a) < 0 || row(k, i + 1, &b) < 0) return -1;
     double f = (mach - k->grid[i]) / (k->grid[i + 1] - k->grid[i]);
@@ -172,6 +178,7 @@ static double drag_coefficient(Kernel *k, double mach) {
     if (mach <= k->cd_x[0]) return cd_y[0];
     if (mach >= k->cd_x[n - 1]) return cd_y[n - 1];
     Py_ssize_t i = bisect_right(k->cd_x, n, mach) - 1;
+    if (i + 1 >= n) return NAN;   /* a NaN Mach number: the sums raise as the Python does */
     return cd_y[i] + (mach - k->cd_x[i]) / (k->cd_x[i + 1] - k->cd_x[i]) * (cd_y[i + 1] - cd_y[i]);
 }
 
