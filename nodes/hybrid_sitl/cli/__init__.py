@@ -4,6 +4,8 @@
     hybrid-sitl validate [CASE ...]             the papers' cases against their tables
     hybrid-sitl launch-file SCENARIO            the run as a ROS 2 YAML launch file
     hybrid-sitl bag info|verify|recover PATH    bag tools
+    hybrid-sitl montecarlo SCENARIO ...         Monte Carlo campaign on Dask
+    hybrid-sitl optimise SCENARIO --vary ...    design optimisation on Dask
 
 Each command lives in its own module of this package and registers its parser in
 :data:`COMMANDS`. Exit codes: :mod:`hybrid_sitl.exit_codes`.
@@ -21,7 +23,7 @@ from hybrid_sitl import exit_codes
 from hybrid_sitl.params import ScenarioError
 
 # Modules of this package with ``register(subparsers)``; each sets ``func`` on its parser.
-COMMANDS = ("run", "validate", "launch_file", "bag")
+COMMANDS = ("run", "validate", "launch_file", "bag", "montecarlo", "optimise")
 
 
 def parser() -> argparse.ArgumentParser:

@@ -16,7 +16,8 @@ Definitions (heights are the CG's, above the pad unless named ``..._asl``):
   parabola would overshoot).
 - ``rail_exit_speed_m_s``, ``burnout_*``, ``landing_*``: from the RAIL_EXIT, BURNOUT and
   TOUCHDOWN events (burnout: the main-motor thrust fell to ``burnout_thrust_fraction`` of
-  its peak; the state is the one at that motor message's time).
+  its peak; the state is the one at that motor message's time); ``landing_east_m`` and
+  ``landing_north_m`` are the touchdown point in the world frame (ENU, from the pad).
 - ``min_static_margin_cal``: the smallest static margin between rail exit and apogee.
 - ``parachute_deployments``: ``{stage, time_s, altitude_m}`` per deployed canopy (stage 1
   drogue, 2 main, as hybrid_msgs/RecoveryCommand), at the command's time.
@@ -165,4 +166,6 @@ def summarize(records: Sequence[Record],
     out["landing_time_s"] = touchdown.get("t_s")
     out["landing_speed_m_s"] = touchdown.get("speed_m_s")
     out["landing_distance_m"] = touchdown.get("distance_m")
+    out["landing_east_m"] = touchdown.get("east_m")
+    out["landing_north_m"] = touchdown.get("north_m")
     return {k: (_finite(v) if isinstance(v, float) else v) for k, v in out.items()}
