@@ -47,18 +47,24 @@ class ScenarioError(Exception):
     """A scenario file is missing, unparsable or has a bad parameter. One line, exit 2."""
 
 
-def load_yaml(path: Path) -> dict[str, Any]:
-    """Read a ROS 2 parameter file: ``{node: {ros__parameters: {...}}}``."""
+def read_yaml(path: Path, kind: str = "scenario") -> tuple[str, Any]:
+    """(text, parsed YAML 1.2) of a ``kind`` file; one-line ScenarioError if it cannot be
+    read or parsed."""
     try:
         text = path.read_text()
     except OSError as exc:
-        raise ScenarioError(f"{path}: cannot read scenario file ({exc.strerror})") from None
+        raise ScenarioError(f"{path}: cannot read {kind} file ({exc.strerror})") from None
     try:
-        data = yaml.load(text, Loader=_Loader)  # noqa: S506 - a SafeLoader subclass
+        return text, yaml.load(text, Loader=_Loader)  # noqa: S506 - a SafeLoader subclass
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f" at line {mark.line + 1}" if mark is not None else ""
         raise ScenarioError(f"{path}: not valid YAML{where}") from None
+
+
+def load_yaml(path: Path) -> dict[str, Any]:
+    """Read a ROS 2 parameter file: ``{node: {ros__parameters: {...}}}``."""
+    _, data = read_yaml(path)
     if not isinstance(data, dict):
         raise ScenarioError(f"{path}: expected a mapping of node names to ros__parameters")
     out: dict[str, Any] = {}

@@ -10,15 +10,21 @@ ROS_DOMAIN_ID of its own environment.
 
 :func:`evaluate` submits run specs and hands back each row as its run finishes, with the
 progress line; a run whose worker fails (a killed process) is a failed row too.
-Ctrl-C cancels what has not finished and re-raises.
+Ctrl-C cancels what has not finished and re-raises. The LocalCluster's worker processes
+start with SIGINT ignored (a disposition that survives their exec), so a Ctrl-C on the
+terminal, which reaches the whole process group, stops the campaign through the client
+alone, which then closes the cluster, instead of killing each worker mid-run with a
+traceback.
 """
 
 from __future__ import annotations
 
 import logging
+import signal
+import threading
 import time
 from collections.abc import Callable, Iterator, Sequence
-from contextlib import contextmanager
+from contextlib import contextmanager, nullcontext
 from typing import Any
 
 from hybrid_sitl.campaign.progress import Progress
@@ -32,8 +38,19 @@ CONNECT_TIMEOUT_S = 15.0
 
 
 @contextmanager
+def _sigint_ignored() -> Iterator[None]:
+    """SIGINT ignored in the block (processes started in it inherit that)."""
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+@contextmanager
 def open_client(workers: int | None = None, scheduler: str | None = None, *,
-                engine: str = "batch", domain_base: int = DOMAIN_BASE) -> Iterator[Any]:
+                engine: str = "batch", domain_base: int = DOMAIN_BASE,
+                connect_timeout_s: float = CONNECT_TIMEOUT_S) -> Iterator[Any]:
     """A Dask client on a loopback LocalCluster of ``workers`` processes, or on
     ``scheduler`` (an address such as ``tcp://127.0.0.1:8786``); closed on exit."""
     from dask.distributed import Client, LocalCluster
@@ -41,16 +58,18 @@ def open_client(workers: int | None = None, scheduler: str | None = None, *,
     cluster = None
     if scheduler is not None:
         try:
-            client = Client(scheduler, timeout=CONNECT_TIMEOUT_S)
+            client = Client(scheduler, timeout=connect_timeout_s)
         except (OSError, TimeoutError, ValueError) as exc:
             raise ScenarioError(f"--scheduler {scheduler}: cannot connect "
                                 f"({type(exc).__name__}: {str(exc).splitlines()[0]})") from None
     else:
         if workers is None or workers < 1:
             raise ScenarioError(f"--workers {workers}: must be at least 1")
-        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                               host="127.0.0.1", dashboard_address="127.0.0.1:0",
-                               worker_dashboard_address=None, silence_logs=logging.ERROR)
+        main = threading.current_thread() is threading.main_thread()
+        with _sigint_ignored() if main else nullcontext():
+            cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                                   host="127.0.0.1", dashboard_address="127.0.0.1:0",
+                                   worker_dashboard_address=None, silence_logs=logging.ERROR)
         client = Client(cluster)
     try:
         if engine == "graph":

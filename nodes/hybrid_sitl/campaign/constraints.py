@@ -5,16 +5,15 @@ evaluated as code).
   range, ``LO < HI``, both finite numbers.
 - ``--constraint FIGURE OP LIMIT``: a summary figure (``max_acceleration_m_s2``), one of
   ``<``, ``<=``, ``>``, ``>=``, and a finite number: ``max_acceleration_m_s2<150``,
-  ``rail_exit_speed_m_s >= 20``. ``<`` and ``<=`` mean the same to the optimiser (a
-  continuous figure); the report says whether the optimum satisfies each as written.
+  ``rail_exit_speed_m_s >= 20``. ``<`` and ``<=`` mean the same (a continuous figure: an
+  optimum lies on an active constraint's limit): a constraint is satisfied when the figure
+  is inside its limit or on it, within ``TOLERANCE`` of the limit's size.
 """
 
 from __future__ import annotations
 
 import math
-import operator
 import re
-from collections.abc import Callable
 from dataclasses import dataclass
 
 from hybrid_sitl.params import ScenarioError
@@ -24,8 +23,7 @@ __all__ = ["Constraint", "parse_constraint", "parse_number", "parse_vary"]
 _NUMBER = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
 _CONSTRAINT = re.compile(rf"^\s*([a-z_][a-z0-9_]*)\s*(<=|>=|<|>)\s*({_NUMBER})\s*$")
 _VARY = re.compile(rf"^\s*([a-z_][a-z0-9_.\[\]]*)\s*=\s*({_NUMBER})\s*:\s*({_NUMBER})\s*$")
-_OPS: dict[str, Callable[[float, float], bool]] = {
-    "<": operator.lt, "<=": operator.le, ">": operator.gt, ">=": operator.ge}
+TOLERANCE = 1e-6
 
 
 def parse_number(text: str, what: str) -> float:
@@ -56,8 +54,10 @@ class Constraint:
         return self.limit - value if self.op in ("<", "<=") else value - self.limit
 
     def satisfied(self, value: float | None) -> bool:
-        """``value op limit`` (a missing figure satisfies nothing)."""
-        return value is not None and math.isfinite(value) and _OPS[self.op](value, self.limit)
+        """``value`` inside the limit or on it (module docstring); a missing figure
+        satisfies nothing."""
+        return (value is not None and math.isfinite(value)
+                and self.margin(value) >= -TOLERANCE * max(abs(self.limit), 1.0))
 
 
 def parse_constraint(text: str) -> Constraint:

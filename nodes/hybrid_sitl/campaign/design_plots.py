@@ -106,8 +106,9 @@ def sensitivity_plot(design: Design, sens: Mapping[str, tuple[np.ndarray, Sequen
         ok = np.isfinite(y)
         slope, icpt = np.polyfit(x[ok], y[ok], 1)
         ax.plot(x, y, "o", color="tab:blue")
+        unit = "kg" if name.endswith("_kg") else "unit"
         ax.plot(x, slope * x + icpt, "-", color="tab:gray", lw=1,
-                label=f"slope {slope:.4g} per unit\n({slope * 0.1 * x[len(x) // 2]:+.4g} "
+                label=f"slope {slope:.4g} per {unit}\n({slope * 0.1 * x[len(x) // 2]:+.4g} "
                       "per +10 %)")
         ax.set_xlabel(_short(name) + (" [kg]" if name.endswith("_kg") else ""))
         ax.set_ylabel(design.objective)

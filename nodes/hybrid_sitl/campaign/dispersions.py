@@ -25,13 +25,11 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-import yaml
-
 from hybrid_sitl.campaign.distributions import Distribution, DistributionError, parse
 from hybrid_sitl.campaign.paths import ParamPath, resolve
 from hybrid_sitl.campaign.wind_profiles import LIST_KEYS, PowerLawWind, ProfileListWind, parse_wind
 from hybrid_sitl.engine.batch import scenario_nodes
-from hybrid_sitl.params import ScenarioError, _Loader
+from hybrid_sitl.params import ScenarioError, read_yaml
 
 __all__ = ["Dispersions", "load"]
 
@@ -63,14 +61,7 @@ def load(path: str | Path, scenario: Mapping[str, Any],
          nodes: tuple[str, ...] | None = None) -> Dispersions:
     """Read and check a dispersion file against ``scenario`` (``Scenario.data``)."""
     path = Path(path)
-    try:
-        text = path.read_text()
-    except OSError as exc:
-        raise ScenarioError(f"{path}: cannot read dispersion file ({exc.strerror})") from None
-    try:
-        data = yaml.load(text, Loader=_Loader)  # noqa: S506 - a SafeLoader subclass
-    except yaml.YAMLError:
-        raise ScenarioError(f"{path}: not valid YAML") from None
+    text, data = read_yaml(path, "dispersion")
     if not isinstance(data, dict) or not data:
         raise ScenarioError(f"{path}: expected a mapping with 'dispersions' and/or 'wind'")
     unknown = sorted(set(data) - set(_TOP))

@@ -21,7 +21,7 @@ from pathlib import Path
 from typing import Any, TextIO
 
 from hybrid_sitl.campaign import plots
-from hybrid_sitl.campaign.cluster import evaluate, open_client
+from hybrid_sitl.campaign.cluster import DOMAIN_BASE, evaluate, open_client
 from hybrid_sitl.campaign.dispersions import Dispersions
 from hybrid_sitl.campaign.paths import apply
 from hybrid_sitl.campaign.progress import Progress
@@ -29,6 +29,7 @@ from hybrid_sitl.campaign.report import write_index
 from hybrid_sitl.campaign.results import (
     append_row,
     columns,
+    open_log,
     read_rows,
     spearman,
     statistics,
@@ -114,7 +115,8 @@ def _save_failed(c: Campaign, row: dict[str, Any], out: Path) -> None:
 
 
 def run(c: Campaign, out: Path, *, workers: int | None = 2, scheduler: str | None = None,
-        resume: bool = False, stream: TextIO | None = None) -> list[dict[str, Any]]:
+        resume: bool = False, stream: TextIO | None = None,
+        domain_base: int = DOMAIN_BASE) -> list[dict[str, Any]]:
     """Fly the campaign into ``out`` (module docstring); the rows in run order. Ctrl-C
     keeps what finished (tables and report written) and re-raises KeyboardInterrupt."""
     done = _prepare(c, out, resume)
@@ -124,8 +126,9 @@ def run(c: Campaign, out: Path, *, workers: int | None = 2, scheduler: str | Non
     if todo:
         progress.update(None)
         try:
-            with open_client(workers, scheduler, engine=c.engine) as client, \
-                    (out / "runs.jsonl").open("a") as log:
+            with open_client(workers, scheduler, engine=c.engine,
+                             domain_base=domain_base) as client, \
+                    open_log(out / "runs.jsonl") as log:
                 def keep(row: dict[str, Any]) -> None:
                     append_row(log, row)
                     _save_failed(c, row, out)

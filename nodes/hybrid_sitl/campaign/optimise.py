@@ -1,25 +1,30 @@
-"""Design optimisation by constrained nonlinear least squares, the Stanford paper's method
-(section II.C: "a Gauss-Newton Nonlinear Least Squares (NLSQ) algorithm, with inequality
+"""Design optimisation with inequality constraints, the Stanford paper's method (section
+II.C: "a Gauss-Newton Nonlinear Least Squares (NLSQ) algorithm, with inequality
 constraints", over the initial port diameter and the nozzle area ratio for the highest
 apogee, eq. 11 h = f(L, D_i, D_f, ...)), with every flight evaluated on Dask.
 
-The design variables are scaled to u in [0, 1]^n over their ``--vary`` ranges (bounds of
-the problem). The residual vector is
+The design variables are scaled to u in [0, 1]^n over their ``--vary`` ranges (the
+problem's bounds). The objective is
 
-- objective: ``(f - target) / |target|`` with ``--target``; to maximise (default),
-  ``1 - f / G`` with the goal ``G = 10 |f(nominal)|``, out of reach, so that minimising its
-  square drives f up as far as the bounds and constraints allow (the NLSQ form of a
-  maximisation); ``--minimise``: ``f / |f(nominal)|`` (a non-negative figure toward 0);
-- each constraint ``g op limit``: ``PENALTY_WEIGHT * max(0, violation) / |limit|``, an
-  exterior penalty that is zero wherever the constraint holds.
+- with ``--target T``: the least-squares residual ``1/2 (100 (f - T) / |T|)^2`` (the miss in
+  per cent, so that SLSQP's ``ftol`` of 1e-6 stops within about 0.001 % of the target);
+- to maximise f (default): ``-f / |f(nominal)|``; ``--minimise``: ``f / |f(nominal)|``;
 
-``scipy.optimize.least_squares`` (trust-region reflective, a Gauss-Newton method on the
-residuals' Jacobian, bounded) minimises half their squared norm. The Jacobian is by
-forward differences of ``FD_STEP`` (2 % of each range, backward at the upper bound): every
-new point is flown together with its n finite-difference neighbours as one batch of n + 1
-runs on the cluster, so with n + 1 workers an iteration costs one flight's time. A flight
-that fails counts as ``FAILED_RESIDUAL`` in every residual (a wall the optimiser turns
-from). All flights use the same seed, so their differences are the design's alone.
+and each constraint ``g op limit`` is the inequality ``margin / |limit| >= 0`` (``margin``:
+how far g is inside its limit). ``scipy.optimize.minimize(method="SLSQP")`` solves it:
+sequential least squares programming (Kraft 1988), each step a linearly constrained
+least-squares subproblem on the gradients, so a target is met by constrained nonlinear least
+squares and a maximum by the same steps on the objective's gradient. (The unconstrained
+NLSQ form of a maximisation, the residual ``1 - f / G`` towards an unreachable goal G,
+stalls against an active constraint: its linear model promises a gain the constraint does
+not allow, and the trust region shrinks to nothing; tested.)
+
+Gradients are forward differences of ``FD_STEP`` (2 % of each range, backward at the upper
+bound): every new point is flown together with its n finite-difference neighbours as one
+batch of n + 1 runs on the cluster, so with n + 1 workers an iteration costs one flight's
+time; the objective and every constraint come from the same flights. A flight that fails
+counts as ``FAILED_OBJECTIVE`` and violates every constraint by 1 (a wall the optimiser
+turns from). All flights use the same seed, so their differences are the design's alone.
 
 Then the trade space (the paper's Fig. 3 analogue): the objective on a ``grid x grid``
 lattice of the first two variables (the others at the optimum), and the objective's
@@ -34,7 +39,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-from scipy.optimize import least_squares
+from scipy.optimize import minimize
 
 from hybrid_sitl.campaign.cluster import evaluate
 from hybrid_sitl.campaign.constraints import Constraint
@@ -47,9 +52,7 @@ __all__ = ["Design", "Evaluator", "Optimum", "SENSITIVITY_PATHS", "optimise", "s
            "trade_space"]
 
 FD_STEP = 0.02
-GOAL_FACTOR = 10.0
-PENALTY_WEIGHT = 10.0
-FAILED_RESIDUAL = 10.0
+FAILED_OBJECTIVE = 10.0
 SENSITIVITY_PATHS = ("vehicle.mass.dry_mass_kg", "vehicle.aero.drag_multiplier")
 SENSITIVITY_FACTORS = (0.8, 0.9, 1.0, 1.1, 1.2)
 
@@ -138,23 +141,23 @@ def _scale(x: float | None) -> float:
     return abs(x) if x is not None and x != 0.0 else 1.0
 
 
-def residuals(design: Design, row: Mapping[str, Any], nominal: float | None) -> np.ndarray:
-    """The residual vector of one flight (module docstring)."""
-    n = 1 + len(design.constraints)
+def objective(design: Design, row: Mapping[str, Any], nominal: float | None) -> float:
+    """The scalar the optimiser minimises for one flight (module docstring)."""
     value = figure(row, design.objective)
     if value is None:
-        return np.full(n, FAILED_RESIDUAL)
+        return FAILED_OBJECTIVE
     if design.target is not None:
-        r0 = (value - design.target) / _scale(design.target)
-    elif design.minimise:
-        r0 = value / _scale(nominal)
-    else:
-        r0 = 1.0 - value / (GOAL_FACTOR * _scale(nominal))
-    out = [r0]
+        return 0.5 * (100.0 * (value - design.target) / _scale(design.target)) ** 2
+    return (1.0 if design.minimise else -1.0) * value / _scale(nominal)
+
+
+def margins(design: Design, row: Mapping[str, Any]) -> np.ndarray:
+    """Each constraint's margin over its limit's size (>= 0 where it holds; -1 when the
+    figure is missing)."""
+    out = []
     for c in design.constraints:
         v = figure(row, c.figure)
-        out.append(FAILED_RESIDUAL if v is None
-                   else PENALTY_WEIGHT * max(0.0, -c.margin(v)) / _scale(c.limit))
+        out.append(-1.0 if v is None else c.margin(v) / _scale(c.limit))
     return np.asarray(out)
 
 
@@ -192,7 +195,7 @@ def _describe(design: Design, point: Mapping[str, float], row: Mapping[str, Any]
 
 
 def optimise(design: Design, ev: Evaluator, max_flights: int = 200) -> Optimum:
-    """Run the constrained NLSQ from the nominal design (module docstring)."""
+    """Run SLSQP from the nominal design (module docstring)."""
     u0 = design.start()
     nominal_point = design.physical(u0)
     nominal_row = ev.many([nominal_point, *map(design.physical, _stencil(u0))], "optimise")[0]
@@ -201,29 +204,36 @@ def optimise(design: Design, ev: Evaluator, max_flights: int = 200) -> Optimum:
     path: list[dict[str, float]] = []
 
     def rows_at(u: np.ndarray) -> list[dict[str, Any]]:
-        return ev.many([design.physical(v) for v in (u, *_stencil(u))], "optimise")
-
-    def fun(u: np.ndarray) -> np.ndarray:
-        row = rows_at(u)[0]
+        u = np.clip(u, 0.0, 1.0)
+        rows = ev.many([design.physical(v) for v in (u, *_stencil(u))], "optimise")
         point = design.physical(u)
         if not path or path[-1] != point:
             path.append(point)
-            ev.log(f"flight {len(ev.rows):3d}:" + _describe(design, point, row)[1:])
-        return residuals(design, row, nominal)
+            ev.log(f"flight {len(ev.rows):3d}:" + _describe(design, point, rows[0])[1:])
+        return rows
 
-    def jac(u: np.ndarray) -> np.ndarray:
+    def gradient(u: np.ndarray, f: Callable[[Mapping[str, Any]], Any]) -> np.ndarray:
+        u = np.clip(u, 0.0, 1.0)
         rows = rows_at(u)
-        r = residuals(design, rows[0], nominal)
-        cols = []
-        for i, row in enumerate(rows[1:]):
-            step = FD_STEP if u[i] + FD_STEP <= 1.0 else -FD_STEP
-            cols.append((residuals(design, row, nominal) - r) / step)
-        return np.column_stack(cols)
+        base = np.asarray(f(rows[0]), dtype=float)
+        cols = [(np.asarray(f(row), dtype=float) - base)
+                / (FD_STEP if u[i] + FD_STEP <= 1.0 else -FD_STEP)
+                for i, row in enumerate(rows[1:])]
+        return np.stack(cols, axis=-1)
 
-    result = least_squares(fun, u0, jac=jac, bounds=(0.0, 1.0), method="trf", x_scale=1.0,
-                           ftol=1e-4, xtol=1e-4, gtol=1e-8,
-                           max_nfev=max(2, max_flights // (len(design.variables) + 1)))
-    best = design.physical(result.x)
+    def obj(row: Mapping[str, Any]) -> float:
+        return objective(design, row, nominal)
+
+    def cons(row: Mapping[str, Any]) -> np.ndarray:
+        return margins(design, row)
+
+    constraints = [{"type": "ineq", "fun": lambda u: cons(rows_at(u)[0]),
+                    "jac": lambda u: gradient(u, cons)}] if design.constraints else []
+    result = minimize(lambda u: obj(rows_at(u)[0]), u0, jac=lambda u: gradient(u, obj),
+                      method="SLSQP", bounds=[(0.0, 1.0)] * u0.size, constraints=constraints,
+                      options={"maxiter": max(2, max_flights // (u0.size + 1)),
+                               "ftol": 1e-6})
+    best = design.physical(np.clip(result.x, 0.0, 1.0))
     row = ev.many([best], "optimise")[0]
     feasible = figure(row, design.objective) is not None and all(
         c.satisfied(figure(row, c.figure)) for c in design.constraints)

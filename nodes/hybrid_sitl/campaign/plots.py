@@ -22,6 +22,7 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.patches import Ellipse
+from matplotlib.ticker import MaxNLocator
 
 from hybrid_sitl.campaign.results import ellipse_axes, numeric
 
@@ -46,6 +47,7 @@ def _hist(ax: Any, x: np.ndarray, label: str, colour: str) -> None:
                    label=f"+-1 sigma ({std:.3g})" if s > 0 else None)
     ax.set_xlabel(label)
     ax.set_ylabel("runs")
+    ax.yaxis.set_major_locator(MaxNLocator(integer=True))
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
 

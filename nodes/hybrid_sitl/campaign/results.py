@@ -21,12 +21,25 @@ from typing import Any
 import numpy as np
 from scipy import stats
 
-__all__ = ["append_row", "columns", "ellipse_axes", "numeric", "read_rows", "spearman",
+__all__ = ["append_row", "open_log", "columns", "ellipse_axes", "numeric", "read_rows", "spearman",
            "statistics", "write_tables"]
 
 FIRST = ("run", "seed", "status", "error")
 LAST = ("wall_s",)
 PERCENTILES = (5.0, 50.0, 95.0)
+
+
+def open_log(path: Path) -> Any:
+    """The run log opened for appending; a last line cut short by an interruption is ended
+    first, so the next row starts on a line of its own."""
+    if path.exists() and path.stat().st_size:
+        with path.open("rb") as f:
+            f.seek(-1, 2)
+            cut = f.read(1) != b"\n"
+        if cut:
+            with path.open("a") as f:
+                f.write("\n")
+    return path.open("a")
 
 
 def append_row(handle: Any, row: Mapping[str, Any]) -> None:

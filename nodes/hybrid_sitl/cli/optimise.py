@@ -124,14 +124,16 @@ def cmd_optimise(args: argparse.Namespace) -> int:
         if args.grid:
             n = args.grid ** min(2, len(variables))
             log(f"trade space: {n} flights")
-            trade = opt_mod.trade_space(design, ev, opt.design, args.grid,
-                                        Progress(n, label="flights"))
+            progress = Progress(n, label="flights")
+            trade = opt_mod.trade_space(design, ev, opt.design, args.grid, progress)
+            progress.close()
         sens = None
         if sens_paths:
             n = len(sens_paths) * len(opt_mod.SENSITIVITY_FACTORS)
             log(f"sensitivity: {n} flights")
-            sens = opt_mod.sensitivity(design, ev, opt.design, sens_paths,
-                                       Progress(n, label="flights"))
+            progress = Progress(n, label="flights")
+            sens = opt_mod.sensitivity(design, ev, opt.design, sens_paths, progress)
+            progress.close()
     write_outputs(design, ev, opt, out, trade=trade, sens=sens)
     best = opt_mod.figure(opt.row, design.objective)
     start = opt_mod.figure(opt.nominal_row, design.objective)

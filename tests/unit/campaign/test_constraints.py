@@ -24,7 +24,8 @@ def test_margins_and_satisfaction() -> None:
     below, above = parse_constraint("a<10"), parse_constraint("a>=10")
     assert below.margin(7.0) == 3.0 and below.margin(12.0) == -2.0
     assert above.margin(12.0) == 2.0
-    assert below.satisfied(9.99) and not below.satisfied(10.0)
+    assert below.satisfied(9.99) and below.satisfied(10.0) and not below.satisfied(10.001)
+    assert below.satisfied(10.0 + 5e-6)            # on the limit within 1e-6 of its size
     assert above.satisfied(10.0) and not above.satisfied(9.0)
     assert not below.satisfied(None) and not below.satisfied(float("nan"))
 
