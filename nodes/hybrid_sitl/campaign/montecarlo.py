@@ -40,7 +40,7 @@ from hybrid_sitl.campaign.sampling import sample
 from hybrid_sitl.params import ScenarioError
 from hybrid_sitl.scenario import Scenario
 
-__all__ = ["Campaign", "STAT_FIGURES", "finish", "run"]
+__all__ = ["Campaign", "STAT_FIGURES", "finish", "prepare", "run", "summary_lines"]
 
 STAT_FIGURES = ("apogee_m", "apogee_time_s", "max_q_pa", "max_acceleration_m_s2",
                 "max_speed_m_s", "max_mach", "rail_exit_speed_m_s", "min_static_margin_cal",
@@ -83,7 +83,9 @@ class Campaign:
                        t_end_s=self.t_end_s, end_on=self.end_on, name=self.scenario.name)
 
 
-def _prepare(c: Campaign, out: Path, resume: bool) -> dict[int, dict[str, Any]]:
+def prepare(c: Campaign, out: Path, resume: bool) -> dict[int, dict[str, Any]]:
+    """Check ``out`` (a new campaign, or the same campaign to resume), write its manifest;
+    the runs already logged. One-line ScenarioError otherwise."""
     log = out / "runs.jsonl"
     manifest = c.manifest()
     if resume:
@@ -119,7 +121,7 @@ def run(c: Campaign, out: Path, *, workers: int | None = 2, scheduler: str | Non
         domain_base: int = DOMAIN_BASE) -> list[dict[str, Any]]:
     """Fly the campaign into ``out`` (module docstring); the rows in run order. Ctrl-C
     keeps what finished (tables and report written) and re-raises KeyboardInterrupt."""
-    done = _prepare(c, out, resume)
+    done = prepare(c, out, resume)
     todo = [i for i in range(c.runs) if i not in done]
     failed = sum(1 for i, r in done.items() if i < c.runs and r["status"] != "ok")
     progress = Progress(c.runs, c.runs - len(todo), failed, stream=stream)

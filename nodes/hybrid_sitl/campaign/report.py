@@ -21,11 +21,12 @@ def _num(v: float) -> str:
     return f"{v:.5g}"
 
 
-def _table(header: Sequence[str], rows: Sequence[Sequence[str]], cls: str = "") -> str:
-    head = "".join(f"<th>{html.escape(h)}</th>" for h in header)
+def _table(header: Sequence[str] | None, rows: Sequence[Sequence[str]], cls: str = "") -> str:
+    head = "" if header is None else (
+        "<tr>" + "".join(f"<th>{html.escape(h)}</th>" for h in header) + "</tr>")
     body = "".join("<tr>" + "".join(f"<td>{html.escape(c)}</td>" for c in r) + "</tr>"
                    for r in rows)
-    return f'<table class="{cls}"><tr>{head}</tr>{body}</table>'
+    return f'<table class="{cls}">{head}{body}</table>'
 
 
 def write_index(out: Path, *, title: str, facts: Mapping[str, Any],
@@ -37,7 +38,7 @@ def write_index(out: Path, *, title: str, facts: Mapping[str, Any],
     are :func:`results.statistics`, ``extra`` more (heading, header, rows) tables."""
     parts = [f"<!doctype html><html><head><meta charset='utf-8'><title>{html.escape(title)}"
              f"</title><style>{_STYLE}</style></head><body><h1>{html.escape(title)}</h1>"]
-    parts.append(_table(("", ""), [(str(k), str(v)) for k, v in facts.items()]))
+    parts.append(_table(None, [(str(k), str(v)) for k, v in facts.items()]))
     if stats:
         cols = ("n", "mean", "std", "min", "p5", "p50", "p95", "max")
         parts.append("<h2>Statistics of the successful runs</h2>")

@@ -36,6 +36,11 @@ def add_cluster_options(p: argparse.ArgumentParser) -> None:
                         "the scenario's (e.g. APOGEE: figures after it are then missing)")
 
 
+def local_workers(n: int) -> str:
+    """``N local worker(s)``."""
+    return f"{n} local worker{'' if n == 1 else 's'}"
+
+
 def check_cluster_options(args: argparse.Namespace) -> None:
     """One-line refusals of the shared options."""
     if args.scheduler is None and not 1 <= args.workers <= 512:
@@ -76,7 +81,8 @@ def cmd_montecarlo(args: argparse.Namespace) -> int:
     disp = dispersions.load(args.dispersions, scen.data, scen.nodes)
     campaign = montecarlo.Campaign(scen, disp, args.runs, args.seed, args.engine, args.t_end,
                                    tuple(args.end_on) if args.end_on else None)
-    where = args.scheduler or f"{args.workers} local workers"
+    montecarlo.prepare(campaign, args.out, args.resume)
+    where = args.scheduler or local_workers(args.workers)
     print(f"montecarlo: {scen.name}, {args.runs} runs, {len(disp.columns)} dispersed inputs, "
           f"{args.engine} engine on {where} -> {args.out}", file=sys.stderr)
     try:

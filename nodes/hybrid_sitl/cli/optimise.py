@@ -21,7 +21,7 @@ from pathlib import Path
 from typing import Any
 
 from hybrid_sitl.cli.common import REPO
-from hybrid_sitl.cli.montecarlo import add_cluster_options, check_cluster_options
+from hybrid_sitl.cli.montecarlo import add_cluster_options, check_cluster_options, local_workers
 from hybrid_sitl.params import ScenarioError
 
 # Summary keys that are not numeric figures of the flight.
@@ -114,7 +114,7 @@ def cmd_optimise(args: argparse.Namespace) -> int:
     def log(line: str) -> None:
         print(line, file=sys.stderr, flush=True)
 
-    where = args.scheduler or f"{args.workers} local workers"
+    where = args.scheduler or local_workers(args.workers)
     log(f"optimise: {scen.name}, {len(variables)} variables, {args.engine} engine on {where}")
     with open_client(args.workers, args.scheduler, engine=args.engine) as client:
         ev = opt_mod.Evaluator(design, client, log)
