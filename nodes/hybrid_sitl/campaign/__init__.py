@@ -8,9 +8,9 @@
 - ``progress``: the progress line;
 - ``results``, ``plots``, ``report``: the results table, its plots and ``index.html``;
 - ``montecarlo``: a Monte Carlo campaign, resumable;
-- ``constraints``, ``optimise``, ``design_plots``: constrained nonlinear least squares over
-  design parameters (the Stanford paper's method) with its trade-space and sensitivity
-  plots.
+- ``constraints``, ``optimise``, ``design_plots``, ``design_report``: design optimisation
+  with inequality constraints (SLSQP; a target as a least-squares residual: the Stanford
+  paper's method) with its trade-space and sensitivity plots and its outputs.
 
 Plotting lives here and in ``io``, never in ``models`` or ``components``.
 """
