@@ -5,6 +5,8 @@
     hybrid-sitl launch-file SCENARIO            the run as a ROS 2 YAML launch file
     hybrid-sitl bag info|verify|recover|export BAG   bag tools
     hybrid-sitl report BAG --out DIR            figures and index.html of a run
+    hybrid-sitl montecarlo SCENARIO ...         Monte Carlo campaign on Dask
+    hybrid-sitl optimise SCENARIO --vary ...    design optimisation on Dask
 
 Each command lives in its own module of this package and registers its parser in
 :data:`COMMANDS`. Exit codes: :mod:`hybrid_sitl.exit_codes`.
@@ -22,7 +24,7 @@ from hybrid_sitl import exit_codes
 from hybrid_sitl.params import ScenarioError
 
 # Modules of this package with ``register(subparsers)``; each sets ``func`` on its parser.
-COMMANDS = ("run", "validate", "launch_file", "bag", "report")
+COMMANDS = ("run", "validate", "launch_file", "bag", "report", "montecarlo", "optimise")
 
 
 def parser() -> argparse.ArgumentParser:
