@@ -110,7 +110,8 @@ def test_phoenix_run_stays_inside_the_default_table(default_tables):
             t = k * 0.005
             out = motor.step(round(t * 1e9), inputs)
             flow = 1.6 if t < 3.0 else max(1.6 * math.exp(-(t - 3.0) / 1.0), 0.05)
-            inputs = {topics.FEED_STATE: [{"oxidiser_mass_flow_kg_s": flow}],
+            inputs = {topics.FEED_STATE: [{"flow_law": 3, "prescribed_mass_flow_kg_s": flow,
+                                           "valve_position": 1.0, "valve_command": 1.0}],
                       topics.IGNITER_CMD: [{"fire": True}] if k == 0 else []}
     state = out[topics.MOTOR_STATE][0]
     assert state["burning"] and state["chamber_pressure_pa"] < 3e5

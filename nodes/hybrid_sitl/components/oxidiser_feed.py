@@ -1,14 +1,21 @@
 """The ``oxidiser_feed`` node: N2O tank with helium supercharge, main valve, injector.
 
 Subscribes
-- ``/motor/state`` (hybrid_msgs/MotorState, per step): ``chamber_pressure_pa`` [Pa], the
-  injector back-pressure, held over the step. Before the first message (or without a motor)
-  ``default_chamber_pressure_pa`` (101325 Pa); a step without a message keeps the last value.
-- ``/fc/valve_cmd`` (hybrid_msgs/ValveCommand, sporadic): ``position`` [1] 0..1 (clamped);
-  the last command holds until the next. Initial command = ``valve.initial_position``.
+- ``/motor/state`` (hybrid_msgs/MotorState, per step). With ``feed_coupled`` (a motor that
+  integrates the injector, ``components/feed_link.py``): ``oxidiser_drawn_kg`` and
+  ``helium_drawn_kg`` [kg], the cumulative draw; the step removes exactly what was drawn
+  since the tank's last state, at a constant rate over the step. Otherwise (no motor, or a
+  thrust-curve motor) the feed computes its own injector flow against
+  ``chamber_pressure_pa`` [Pa] held over the step: before the first message (or without a
+  motor) ``default_chamber_pressure_pa`` (101325 Pa, a cold flow into the atmosphere); a
+  step without a message keeps the last value.
+- ``/fc/valve_cmd`` (hybrid_msgs/ValveCommand, sporadic): ``position`` [1] 0..1 (clamped,
+  ``models/valve.command_position``); the last command holds until the next. Initial
+  command = ``valve.initial_position``.
 
 Publishes
-- ``/feed/state`` (hybrid_msgs/FeedState) every step, stamped at the step time.
+- ``/feed/state`` (hybrid_msgs/FeedState) every step, stamped at the step time, with the
+  outlet the motor integrates over its next step (flow law, Cd A, upstream state, valve).
 - ``/sensors/tank_pressure`` (sensor_msgs/FluidPressure, frame ``tank``): ``fluid_pressure``
   [Pa] of a transducer behind a pneumatic tube (USU section 4.2 second-order lag, seeded
   Gaussian noise, bias), ``variance`` [Pa^2] = noise_std_pa^2, at
@@ -42,6 +49,7 @@ from typing import Any, ClassVar
 
 from hybrid_sitl import topics
 from hybrid_sitl.components.base import Component, Inputs, Outputs, component_rng, header, latest
+from hybrid_sitl.components.feed_link import outlet_fields, read_draw
 from hybrid_sitl.models import feed_system as fs
 from hybrid_sitl.models import pressure_transducer as pt
 from hybrid_sitl.models import tank_ideal, tank_real
@@ -49,7 +57,7 @@ from hybrid_sitl.models.errors import ParameterError, require_non_negative, requ
 from hybrid_sitl.models.flow_methods import FlowMethodParams, Method
 from hybrid_sitl.models.injector import InjectorParams, orifice_diameter_m, size_injector_area
 from hybrid_sitl.models.tank_common import TankParams
-from hybrid_sitl.models.valve import ValveParams
+from hybrid_sitl.models.valve import ValveParams, command_position
 from hybrid_sitl.timebase import NS_PER_S, ns_to_s
 
 __all__ = ["InjectorSizing", "OxidiserFeed", "OxidiserFeedParams", "feed_params",
@@ -122,11 +130,14 @@ def feed_params(p: OxidiserFeedParams) -> fs.FeedParams:
 
 def feed_state_msg(t_ns: int, r: fs.FeedReport, s: fs.FeedState, p: fs.FeedParams,
                    valve_command: float, tank_length_m: float) -> dict[str, Any]:
-    """A hybrid_msgs/FeedState dict from a feed report."""
+    """A hybrid_msgs/FeedState dict from a feed report (fields in .msg order)."""
     tp = r.tank
+    link = outlet_fields(r.outlet, p.valve)
     return {
         "header": header(t_ns),
         "phase": int(r.phase),
+        "flow_law": link["flow_law"],
+        "injector_model": link["injector_model"],
         "tank_pressure_pa": float(tp.pressure_pa),
         "tank_temperature_k": float(tp.temperature_k),
         "vapour_pressure_pa": float(tp.vapour_pressure_pa),
@@ -137,8 +148,14 @@ def feed_state_msg(t_ns: int, r: fs.FeedReport, s: fs.FeedState, p: fs.FeedParam
         "injector_pressure_drop_pa": float(r.injector_upstream_pressure_pa
                                            - r.chamber_pressure_pa),
         "chamber_pressure_pa": float(r.chamber_pressure_pa),
+        "injector_cda_m2": link["injector_cda_m2"],
+        "ullage_gamma": link["ullage_gamma"],
+        "outlet_n2o_mass_fraction": link["outlet_n2o_mass_fraction"],
+        "prescribed_mass_flow_kg_s": link["prescribed_mass_flow_kg_s"],
         "valve_position": float(r.valve_position),
         "valve_command": float(valve_command),
+        "valve_opening_time_s": link["valve_opening_time_s"],
+        "valve_closing_time_s": link["valve_closing_time_s"],
         "liquid_mass_kg": float(tp.liquid_mass_kg),
         "vapour_mass_kg": float(tp.vapour_mass_kg),
         "helium_mass_kg": float(tp.helium_mass_kg),
@@ -172,26 +189,28 @@ class OxidiserFeed(Component):
             tank_real.warm_up()
         self.model = feed_params(p)
         self.state = fs.initial_state(self.model)
+        self.props = fs.PropertyMemo(self.model)
         self.valve_command = p.valve.initial_position
         self.chamber_pressure_pa = p.default_chamber_pressure_pa
+        self.drawn: fs.Drawn | None = None
         self.t_ns: int | None = None
         self.rng = component_rng(self.seed, self.name)
-        r0 = fs.report(self.state, self.model, self.chamber_pressure_pa)
+        r0 = fs.report(self.state, self.model, self.chamber_pressure_pa, props=self.props)
         self.sensor = pt.initial_state(r0.tank.pressure_pa)
         self.sensor_t_s = 0.0
         self.next_sample = 0          # index of the next sample (time = index / rate)
 
     def _apply_inputs(self, inputs: Inputs) -> None:
         motor = latest(inputs, topics.MOTOR_STATE)
-        if motor is not None and "chamber_pressure_pa" in motor:
-            pc = float(motor["chamber_pressure_pa"])
-            if math.isfinite(pc):
-                self.chamber_pressure_pa = max(pc, 0.0)
+        if motor is not None:
+            if "chamber_pressure_pa" in motor:
+                pc = float(motor["chamber_pressure_pa"])
+                if math.isfinite(pc):
+                    self.chamber_pressure_pa = max(pc, 0.0)
+            self.drawn = read_draw(motor)
         cmd = latest(inputs, topics.VALVE_CMD)
         if cmd is not None:
-            pos = float(cmd["position"])
-            if math.isfinite(pos):
-                self.valve_command = min(max(pos, 0.0), 1.0)
+            self.valve_command = command_position(cmd["position"], self.valve_command)
 
     def _samples(self, t_ns: int, true_pressure_pa: float) -> list[dict[str, Any]]:
         sp = self.params.tank_pressure_sensor
@@ -219,9 +238,9 @@ class OxidiserFeed(Component):
         self._apply_inputs(inputs)
         if dt_s > 0.0:
             self.state, rep = fs.step(self.state, self.model, dt_s, self.chamber_pressure_pa,
-                                      self.valve_command)
+                                      self.valve_command, self.drawn, self.props)
         else:
-            rep = fs.report(self.state, self.model, self.chamber_pressure_pa)
+            rep = fs.report(self.state, self.model, self.chamber_pressure_pa, props=self.props)
         self.t_ns = t_ns
         msg = feed_state_msg(t_ns, rep, self.state, self.model, self.valve_command,
                              self.params.tank_length_m)

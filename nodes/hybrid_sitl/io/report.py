@@ -201,7 +201,7 @@ def _static_fire(fig: Figure, records: Sequence[Record], summary: dict[str, Any]
     fig.suptitle(
         f"{name} (static fire): peak thrust {_fmt(summary.get('peak_thrust_n'), 'N')}, "
         f"peak chamber pressure {_fmt(pc_bar, 'bar', '.1f')}, total impulse "
-        f"{_fmt(summary.get('total_impulse_ns'), 'N s')}", fontsize=10)
+        f"{_fmt(summary.get('total_impulse_n_s'), 'N s')}", fontsize=10)
 
 
 def run_plot(records: Sequence[Record], summary: dict[str, Any], out_path: Path) -> None:

@@ -19,12 +19,20 @@ HEM/Dyer use the CoolProp saturation table (``n2o_properties``) whatever the tan
 
 Gas flow (vapour phase): isentropic ideal-gas orifice flow of the ullage mixture, choked
 when P_c / P_1 is below the critical ratio (2/(g+1))^(g/(g-1)).
+
+The coupled feed and motor share one description of what the outlet passes,
+:class:`Upstream` (the feed publishes it on /feed/state, the motor integrates it against its
+own chamber pressure): a flow law (:class:`FlowLaw`: liquid injector, gas orifice, a
+prescribed flow or nothing), the effective area Cd A and the upstream state.
+:func:`upstream_mass_flow` is the one function both call; it also returns dmdot/dP_c, the
+sensitivity the chamber integrator folds into its implicit pressure update.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from enum import IntEnum
 from typing import Literal
 
 import numpy as np
@@ -41,7 +49,12 @@ from hybrid_sitl.models.n2o_properties import (
 )
 
 __all__ = [
+    "FlowLaw",
+    "INJECTOR_MODELS",
+    "InjectorInflow",
     "InjectorParams",
+    "NO_FLOW",
+    "Upstream",
     "dyer_mass_flux",
     "gas_mass_flow",
     "gas_mass_flux",
@@ -50,6 +63,7 @@ __all__ = [
     "orifice_diameter_m",
     "size_injector_area",
     "spi_mass_flux",
+    "upstream_mass_flow",
 ]
 
 Model = Literal["spi", "hem", "dyer"]
@@ -170,18 +184,10 @@ def liquid_mass_flow(p: InjectorParams, tank_pressure_pa: float, temperature_k: 
 
     ``open_fraction`` (the main valve position) scales the effective flow area.
     """
-    p1 = tank_pressure_pa - p.feed_loss_pa
-    if p1 <= chamber_pressure_pa or open_fraction <= 0.0:
-        return 0.0
-    cda = p.discharge_coefficient * p.area_m2 * open_fraction
-    if p.model == "spi":
-        g = spi_mass_flux(liquid_density_kg_m3, p1, chamber_pressure_pa)
-    elif p.model == "hem":
-        g = hem_mass_flux(temperature_k, p1, chamber_pressure_pa)
-    else:
-        g = dyer_mass_flux(temperature_k, liquid_density_kg_m3, p1, chamber_pressure_pa,
-                           vapour_pressure_pa)
-    return cda * g
+    u = Upstream(FlowLaw.LIQUID, p.model, p.discharge_coefficient * p.area_m2,
+                 tank_pressure_pa, tank_pressure_pa - p.feed_loss_pa, temperature_k,
+                 liquid_density_kg_m3, vapour_pressure_pa)
+    return upstream_mass_flow(u, chamber_pressure_pa, open_fraction)[0]
 
 
 def gas_mass_flux(p1_pa: float, rho1_kg_m3: float, gamma: float, p2_pa: float) -> float:
@@ -199,9 +205,113 @@ def gas_mass_flow(p: InjectorParams, tank_pressure_pa: float, gas_density_kg_m3:
                   gamma: float, chamber_pressure_pa: float, open_fraction: float = 1.0) -> float:
     """Vapour-phase mass flow of the ullage gas [kg/s] (upstream density scaled to P_T - P_loss
     isentropically); 0 if P_T - P_loss <= P_c."""
-    p1 = tank_pressure_pa - p.feed_loss_pa
-    if p1 <= chamber_pressure_pa or open_fraction <= 0.0:
+    u = Upstream(FlowLaw.GAS, p.model, p.discharge_coefficient * p.area_m2, tank_pressure_pa,
+                 tank_pressure_pa - p.feed_loss_pa, gas_density_kg_m3=gas_density_kg_m3,
+                 gas_gamma=gamma)
+    return upstream_mass_flow(u, chamber_pressure_pa, open_fraction)[0]
+
+
+# ---- the outlet as the motor sees it (/feed/state) ------------------------------------------
+
+class FlowLaw(IntEnum):
+    """What the feed's outlet passes; the numbers of hybrid_msgs/FeedState ``flow_law``."""
+
+    NONE = 0          # nothing (tank empty, regulated tank without liquid)
+    LIQUID = 1        # liquid N2O through the injector (SPI / HEM / Dyer)
+    GAS = 2           # the ullage gas through the orifice (vapour phase)
+    PRESCRIBED = 3    # a prescribed flow at full valve opening (HRPC flow methods 1-2)
+
+
+#: Injector model codes of hybrid_msgs/FeedState ``injector_model``.
+INJECTOR_MODELS: tuple[Model, ...] = ("spi", "hem", "dyer")
+
+
+@dataclass(frozen=True, slots=True)
+class Upstream:
+    """The outlet's flow law and upstream state, held over a bus step.
+
+    ``upstream_pressure_pa`` is P_1 = P_T - P_loss; ``cda_m2`` the full-open Cd A;
+    ``n2o_mass_fraction`` the share of N2O in what leaves (1 with liquid over the outlet).
+    """
+
+    law: FlowLaw = FlowLaw.NONE
+    model: Model = "spi"
+    cda_m2: float = 0.0
+    tank_pressure_pa: float = 0.0
+    upstream_pressure_pa: float = 0.0
+    temperature_k: float = 293.15
+    liquid_density_kg_m3: float = 0.0
+    vapour_pressure_pa: float = 0.0
+    gas_density_kg_m3: float = 0.0
+    gas_gamma: float = 1.4
+    prescribed_mass_flow_kg_s: float = 0.0
+    n2o_mass_fraction: float = 1.0
+
+
+NO_FLOW = Upstream()
+
+
+def _liquid_flux(u: Upstream, p2_pa: float) -> float:
+    p1 = u.upstream_pressure_pa
+    if u.model == "spi":
+        return spi_mass_flux(u.liquid_density_kg_m3, p1, p2_pa)
+    if u.model == "hem":
+        return hem_mass_flux(u.temperature_k, p1, p2_pa)
+    return dyer_mass_flux(u.temperature_k, u.liquid_density_kg_m3, p1, p2_pa,
+                          u.vapour_pressure_pa)
+
+
+def _gas_flux(u: Upstream, p2_pa: float) -> float:
+    p1, p_t = u.upstream_pressure_pa, u.tank_pressure_pa
+    if p1 <= p2_pa or p_t <= 0.0:
         return 0.0
-    rho1 = gas_density_kg_m3 * (p1 / tank_pressure_pa) ** (1.0 / gamma)
-    return (p.discharge_coefficient * p.area_m2 * open_fraction
-            * gas_mass_flux(p1, rho1, gamma, chamber_pressure_pa))
+    rho1 = u.gas_density_kg_m3 * (p1 / p_t) ** (1.0 / u.gas_gamma)
+    return gas_mass_flux(p1, rho1, u.gas_gamma, p2_pa)
+
+
+def upstream_mass_flow(u: Upstream, chamber_pressure_pa: float,
+                       open_fraction: float) -> tuple[float, float]:
+    """(mdot [kg/s], dmdot/dP_c [kg/(s Pa)]) of the outlet into ``chamber_pressure_pa`` with
+    the valve at ``open_fraction`` (the open-area fraction). Zero without flow or backflow.
+
+    SPI's slope is analytic, -mdot / (2 (P_1 - P_c)); HEM, Dyer and the gas orifice take a
+    one-sided difference (zero once choked).
+    """
+    if open_fraction <= 0.0 or u.law is FlowLaw.NONE:
+        return 0.0, 0.0
+    if u.law is FlowLaw.PRESCRIBED:
+        return open_fraction * u.prescribed_mass_flow_kg_s, 0.0
+    p1 = u.upstream_pressure_pa
+    dp = p1 - chamber_pressure_pa
+    if dp <= 0.0:
+        return 0.0, 0.0
+    cda = u.cda_m2 * open_fraction
+    if u.law is FlowLaw.LIQUID:
+        g = _liquid_flux(u, chamber_pressure_pa)
+        if u.model == "spi":
+            return cda * g, -0.5 * cda * g / dp
+        flux = _liquid_flux
+    else:
+        g = _gas_flux(u, chamber_pressure_pa)
+        flux = _gas_flux
+    dpc = 1e-4 * dp
+    return cda * g, cda * (flux(u, chamber_pressure_pa + dpc) - g) / dpc
+
+
+@dataclass(frozen=True, slots=True)
+class InjectorInflow:
+    """The N2O the outlet passes into a chamber (``models/chamber.Inflow``) with the valve at
+    ``open_fraction``: the N2O share of :func:`upstream_mass_flow` (helium, in the vapour
+    phase, is drawn alongside and does not take part in the combustion)."""
+
+    upstream: Upstream
+    open_fraction: float
+
+    @property
+    def key(self) -> object:
+        return (self.upstream, self.open_fraction)
+
+    def at(self, chamber_pressure_pa: float) -> tuple[float, float]:
+        mdot, slope = upstream_mass_flow(self.upstream, chamber_pressure_pa, self.open_fraction)
+        w = self.upstream.n2o_mass_fraction
+        return w * mdot, w * slope

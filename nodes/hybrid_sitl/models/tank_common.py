@@ -48,9 +48,25 @@ class TankParams:
 
 @dataclass(frozen=True, slots=True)
 class TankOutflow:
-    """What leaves the tank this instant: total mass flow (N2O + helium) out of the outlet."""
+    """What leaves the tank this instant: N2O and helium mass flows out of the outlet.
 
-    mass_flow_kg_s: float
+    :meth:`of_mixture` splits a total flow by the outlet's composition (the feed's own
+    injector); a coupled motor gives the two flows it drew.
+    """
+
+    n2o_kg_s: float
+    helium_kg_s: float = 0.0
+
+    @staticmethod
+    def of_mixture(mass_flow_kg_s: float, props: TankProperties) -> TankOutflow:
+        """A total flow leaving with the outlet composition of ``props``."""
+        w = props.outlet_n2o_mass_fraction
+        return TankOutflow(mass_flow_kg_s * w, mass_flow_kg_s * (1.0 - w))
+
+    @property
+    def mass_flow_kg_s(self) -> float:
+        """Total (N2O + helium) [kg/s]."""
+        return self.n2o_kg_s + self.helium_kg_s
 
 
 @dataclass(frozen=True, slots=True)
@@ -71,3 +87,4 @@ class TankProperties:
     liquid_volume_m3: float
     n2o_expelled_kg: float
     helium_expelled_kg: float
+    outlet_n2o_mass_fraction: float = 1.0   # N2O share of what the outlet passes

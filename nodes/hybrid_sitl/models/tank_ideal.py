@@ -170,6 +170,7 @@ def properties(s: IdealTankState, p: TankParams) -> TankProperties:
     cp = (max(s.vapour_mol, 0.0) * perry_vapour_cp_j_mol_k(t)
           + max(s.helium_mol, 0.0) * HELIUM_CP_J_MOL_K)
     gamma = cp / (cp - n_g * RU_J_MOL_K) if n_g > 0.0 else 1.4
+    w = m_v / (m_v + m_he) if not s.liquid and m_v + m_he > 0.0 else 1.0
     return TankProperties(
         pressure_pa=pressure, temperature_k=t,
         phase=Phase.LIQUID if s.liquid else Phase.VAPOUR,
@@ -178,17 +179,23 @@ def properties(s: IdealTankState, p: TankParams) -> TankProperties:
         vapour_pressure_pa=perry_vapour_pressure_pa(t),
         helium_partial_pressure_pa=max(s.helium_mol, 0.0) * RU_J_MOL_K * t / v_g,
         liquid_volume_m3=n_l * vl,
-        n2o_expelled_kg=s.n2o_out_mol * MW, helium_expelled_kg=s.helium_out_mol * MW_HE)
+        n2o_expelled_kg=s.n2o_out_mol * MW, helium_expelled_kg=s.helium_out_mol * MW_HE,
+        outlet_n2o_mass_fraction=w)
 
 
 def derivative(t_s: float, s: IdealTankState, inputs: TankOutflow,
                p: TankParams) -> IdealTankRate:
-    """Rates of the tank state for a total outflow ``inputs.mass_flow_kg_s`` (eqs 1, 8, 10)."""
+    """Rates of the tank state for the N2O and helium outflows of ``inputs`` (eqs 1, 8, 10).
+
+    With liquid over the outlet only N2O leaves; helium drawn anyway (none is, in our runs)
+    leaves the ullage adiabatically, -ndot_He Ru T on eq. 10's right-hand side.
+    """
     t = s.temperature_k
     ru = RU_J_MOL_K
     c_wall = _wall_heat_capacity_j_k(p, t)
+    nhe_dot = inputs.helium_kg_s / MW_HE
     if s.liquid:
-        ndot = inputs.mass_flow_kg_s / MW
+        ndot = inputs.n2o_kg_s / MW
         pv = perry_vapour_pressure_pa(t)
         vl = perry_liquid_molar_volume_m3_mol(t)
         v_g = p.volume_m3 - s.liquid_mol * vl
@@ -205,7 +212,7 @@ def derivative(t_s: float, s: IdealTankState, inputs: TankOutflow,
         a32 = -(ru * t - perry_dhvap_j_mol(t))
         a33 = (c_wall + s.liquid_mol * perry_liquid_cp_j_mol_k(t)
                + s.vapour_mol * perry_vapour_cv_j_mol_k(t) + s.helium_mol * HELIUM_CV_J_MOL_K)
-        b3 = 0.0
+        b3 = -ru * t * nhe_dot
         det = (a11 * (a22 * a33 - a23 * a32) - a12 * (a21 * a33 - a23 * a31)
                + a13 * (a21 * a32 - a22 * a31))
         dnl = (b1 * (a22 * a33 - a23 * a32) - a12 * (b2 * a33 - a23 * b3)
@@ -214,17 +221,13 @@ def derivative(t_s: float, s: IdealTankState, inputs: TankOutflow,
                + a13 * (a21 * b3 - b2 * a31)) / det
         dt = (a11 * (a22 * b3 - b2 * a32) - a12 * (a21 * b3 - b2 * a31)
               + b1 * (a21 * a32 - a22 * a31)) / det
-        return IdealTankRate(dnl, dnv, 0.0, dt, ndot, 0.0)
+        return IdealTankRate(dnl, dnv, -nhe_dot, dt, ndot, nhe_dot)
     n_v = max(s.vapour_mol, 0.0)
     n_he = max(s.helium_mol, 0.0)
-    n_g = n_v + n_he
-    if n_g <= 0.0:
+    if n_v + n_he <= 0.0:
         return IdealTankRate(0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
-    m_g = n_v * MW + n_he * MW_HE
-    ndot = inputs.mass_flow_kg_s / m_g * n_g           # mixture moles per second
-    y_v = n_v / n_g
+    nv_dot = inputs.n2o_kg_s / MW
     c = c_wall + n_v * perry_vapour_cv_j_mol_k(t) + n_he * HELIUM_CV_J_MOL_K
-    dt = -ndot * ru * t / c
-    return IdealTankRate(0.0, -ndot * y_v, -ndot * (1.0 - y_v), dt, ndot * y_v,
-                         ndot * (1.0 - y_v))
+    dt = -(nv_dot + nhe_dot) * ru * t / c       # the mixture leaves adiabatically
+    return IdealTankRate(0.0, -nv_dot, -nhe_dot, dt, nv_dot, nhe_dot)
 

@@ -116,6 +116,7 @@ def warm_up() -> None:
 
 
 _TWO_PHASE_COLS = (P, RHO_L, RHO_V, U_L, U_V)
+_LIQUID_COLS = (U_L, RHO_L)
 _RL, _RV = 1, 2   # positions in a _two_phase row
 
 
@@ -267,37 +268,39 @@ def properties(s: RealTankState, p: TankParams) -> TankProperties:
     cp_gas = m_v * cp_v + m_he * CP_HE
     cv_gas = m_v * cv_v + m_he * CV_HE
     gamma = cp_gas / cv_gas if cv_gas > 0.0 else 1.3
+    liquid_out = m_l > 0.0 and not s.liquid_depleted
+    w = m / (m + m_he) if not liquid_out and m + m_he > 0.0 else 1.0
     return TankProperties(
         pressure_pa=p_n2o + p_he, temperature_k=t,
-        phase=Phase.LIQUID if m_l > 0.0 and not s.liquid_depleted else Phase.VAPOUR,
+        phase=Phase.LIQUID if liquid_out else Phase.VAPOUR,
         liquid_mass_kg=m_l, vapour_mass_kg=m_v, helium_mass_kg=m_he,
         liquid_density_kg_m3=float(row[RHO_L]), gas_density_kg_m3=(m_v + m_he) / v_g,
         gas_gamma=gamma,
         vapour_pressure_pa=p_sat, helium_partial_pressure_pa=p_he, liquid_volume_m3=v_l,
-        n2o_expelled_kg=s.n2o_out_kg, helium_expelled_kg=s.helium_out_kg)
+        n2o_expelled_kg=s.n2o_out_kg, helium_expelled_kg=s.helium_out_kg,
+        outlet_n2o_mass_fraction=w)
 
 
 def derivative(t_s: float, s: RealTankState, inputs: TankOutflow, p: TankParams,
                props: TankProperties | None = None) -> RealTankRate:
-    """Rates for a total outflow ``inputs.mass_flow_kg_s`` (eqs 1 and 9, real fluid).
+    """Rates for the N2O and helium outflows of ``inputs`` (eqs 1 and 9, real fluid).
 
     ``props`` (the :func:`properties` of ``s``) may be passed to skip the temperature solve.
+    The liquid leaves with h_l + (P_T - P_sat) / rho_l = u_l + P_T / rho_l, vapour N2O with
+    its superheated enthalpy, helium with cp T.
     """
-    pr = props if props is not None else properties(s, p)
-    mdot = inputs.mass_flow_kg_s
-    if mdot == 0.0:
+    n2o, he = inputs.n2o_kg_s, inputs.helium_kg_s
+    if n2o == 0.0 and he == 0.0:
         return RealTankRate(0.0, 0.0, 0.0, 0.0, 0.0)
+    pr = props if props is not None else properties(s, p)
     t = pr.temperature_k
     if pr.phase is Phase.LIQUID:
-        row = saturation_table().row(t)
-        h_out = row[U_L] + pr.pressure_pa / row[RHO_L]
-        return RealTankRate(-mdot, 0.0, -mdot * h_out, mdot, 0.0)
-    m, m_he = max(s.n2o_kg, 0.0), max(s.helium_kg, 0.0)
-    w = m / (m + m_he) if m + m_he > 0.0 else 0.0
-    h_n2o = _superheated(m, m_he, t, p)[3] if m > 0.0 else 0.0
-    h_out = w * h_n2o + (1.0 - w) * CP_HE * t
-    return RealTankRate(-mdot * w, -mdot * (1.0 - w), -mdot * h_out, mdot * w,
-                        mdot * (1.0 - w))
+        ul, rl = saturation_table().values(t, _LIQUID_COLS)
+        h_n2o = ul + pr.pressure_pa / rl
+    else:
+        m = max(s.n2o_kg, 0.0)
+        h_n2o = _superheated(m, max(s.helium_kg, 0.0), t, p)[3] if m > 0.0 else 0.0
+    return RealTankRate(-n2o, -he, -(n2o * h_n2o + he * CP_HE * t), n2o, he)
 
 
 def with_hint(s: RealTankState, t_k: float, liquid_left: bool = True) -> RealTankState:

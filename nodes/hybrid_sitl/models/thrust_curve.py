@@ -109,7 +109,7 @@ class ThrustCurve:
         return self.state_at(t_s)[1]
 
     @property
-    def total_impulse_ns(self) -> float:
+    def total_impulse_n_s(self) -> float:
         return self._knot_impulse_ns[-1]
 
     def propellant_left_kg(self, t_s: float) -> float:

@@ -10,11 +10,12 @@ characteristic would go here).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 from hybrid_sitl.models.errors import require_non_negative, require_range
 
-__all__ = ["ValveParams", "mean_position", "slew"]
+__all__ = ["ValveParams", "command_position", "mean_position", "slew", "time_to_reach"]
 
 
 @dataclass(frozen=True, slots=True)
@@ -54,3 +55,32 @@ def mean_position(position: float, command: float, dt_s: float, p: ValveParams) 
     t_move = abs(end - position) * stroke   # time spent moving, <= dt_s
     moving = 0.5 * (position + end) * t_move
     return (moving + end * (dt_s - t_move)) / dt_s
+
+
+def command_position(raw: float, held: float) -> float:
+    """The set-point a /fc/valve_cmd ``position`` gives: clamped to [0, 1]; a non-finite
+    value is ignored (``held`` stays). The feed and the motor apply commands through this
+    one function, so both see the same valve."""
+    pos = float(raw)
+    if not math.isfinite(pos):
+        return held
+    return min(max(pos, 0.0), 1.0)
+
+
+def time_to_reach(position: float, command: float, target: float, p: ValveParams) -> float:
+    """Time [s] until the position, moving toward ``command``, first reaches ``target``
+    (0 if it is already there or beyond in the direction of motion; inf if it never does)."""
+    end = min(max(command, 0.0), 1.0)
+    if end > position:
+        if target <= position:
+            return 0.0
+        if target > end:
+            return math.inf
+        return (target - position) * p.opening_time_s
+    if end < position:
+        if target >= position:
+            return 0.0
+        if target < end:
+            return math.inf
+        return (position - target) * p.closing_time_s
+    return 0.0 if target == position else math.inf

@@ -4,7 +4,7 @@ Definitions:
 - ``peak_thrust_n`` / ``peak_thrust_time_s``: the largest ``thrust_n`` on /motor/state and
   the first time it occurs.
 - ``peak_chamber_pressure_pa``: the largest ``chamber_pressure_pa``.
-- ``total_impulse_ns``: trapezoidal integral of ``thrust_n`` over the recorded times.
+- ``total_impulse_n_s``: trapezoidal integral of ``thrust_n`` over the recorded times.
 - ``burn_time_s``: the span from the first to the last sample whose thrust exceeds 5 % of
   the peak thrust (0 when there is no thrust).
 - ``liquid_depletion_time_s``: the first /feed/state time at which its ``phase`` field
@@ -70,13 +70,13 @@ def summarize(records: Sequence[Record],
     _, pc = _series(motor, "chamber_pressure_pa")
     out: dict[str, float] = {"peak_thrust_n": 0.0, "peak_thrust_time_s": math.nan,
                              "peak_chamber_pressure_pa": float(pc.max()) if len(pc) else 0.0,
-                             "total_impulse_ns": 0.0, "burn_time_s": 0.0}
+                             "total_impulse_n_s": 0.0, "burn_time_s": 0.0}
     if len(t):
         i = int(np.argmax(thrust))
         peak = float(thrust[i])
         out["peak_thrust_n"] = peak
         out["peak_thrust_time_s"] = float(t[i]) if peak > 0.0 else math.nan
-        out["total_impulse_ns"] = float(np.trapezoid(thrust, t)) if len(t) > 1 else 0.0
+        out["total_impulse_n_s"] = float(np.trapezoid(thrust, t)) if len(t) > 1 else 0.0
         if peak > 0.0:
             above = np.nonzero(thrust > BURN_THRESHOLD * peak)[0]
             out["burn_time_s"] = float(t[above[-1]] - t[above[0]])

@@ -31,9 +31,17 @@ PHOENIX = {
 }
 
 
+def prescribed_feed(flow_kg_s: float) -> dict:
+    """A /feed/state that prescribes ``flow_kg_s`` of N2O with the valve fully open
+    (FeedState ``flow_law`` FLOW_PRESCRIBED, a feed running HRPC's flow method 1)."""
+    return {"flow_law": 3, "prescribed_mass_flow_kg_s": flow_kg_s, "valve_position": 1.0,
+            "valve_command": 1.0}
+
+
 def static_fire(motor, flow, t_end_s: float, step_s: float, fire_at_s: float = 0.0,
                 environment=None):
-    """Drive a Motor alone: oxidiser flow ``flow(t)`` as a feed node publishing at t_{k-1}.
+    """Drive a Motor alone: oxidiser flow ``flow(t)`` prescribed by a feed node publishing at
+    t_{k-1} (:func:`prescribed_feed`).
 
     Returns the list of /motor/state messages (one per step).
     """
@@ -46,7 +54,7 @@ def static_fire(motor, flow, t_end_s: float, step_s: float, fire_at_s: float = 0
         t = k * step_s
         out = motor.step(s_to_ns(t), inputs)
         states.append(out[topics.MOTOR_STATE][0])
-        inputs = {topics.FEED_STATE: [{"oxidiser_mass_flow_kg_s": flow(t)}]}
+        inputs = {topics.FEED_STATE: [prescribed_feed(flow(t))]}
         if abs(t - fire_at_s) < 0.5 * step_s:
             inputs[topics.IGNITER_CMD] = [{"fire": True}]
         if environment is not None:

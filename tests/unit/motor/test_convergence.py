@@ -29,7 +29,7 @@ def _flow(t: float) -> float:
 def _run(table, step_s: float, **extra) -> tuple[float, float]:
     m = Motor(build(MotorParams, {**PHOENIX, "step_s": step_s, **extra}), table=table)
     states = static_fire(m, _flow, 3.5, step_s)
-    return states[-1]["total_impulse_ns"], max(s["chamber_pressure_pa"] for s in states)
+    return states[-1]["total_impulse_n_s"], max(s["chamber_pressure_pa"] for s in states)
 
 
 @pytest.fixture(scope="module")

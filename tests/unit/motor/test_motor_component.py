@@ -14,7 +14,7 @@ from hybrid_sitl.models import grain as grain_model
 from hybrid_sitl.models.errors import ModelWarning, ParameterError
 from hybrid_sitl.params import build
 
-from .conftest import PHOENIX, static_fire
+from .conftest import PHOENIX, prescribed_feed, static_fire
 
 
 def _motor(n2o_table, **extra):
@@ -129,7 +129,7 @@ def test_chamber_pressure_sensor_lags(n2o_table):
         out = m.step(k * 5_000_000, inputs)
         sensed += [s["fluid_pressure"] for s in out.get(topics.CHAMBER_PRESSURE, [])]
         true.append(out[topics.MOTOR_STATE][0]["chamber_pressure_pa"])
-        inputs = {topics.FEED_STATE: [{"oxidiser_mass_flow_kg_s": 1.6}],
+        inputs = {topics.FEED_STATE: [prescribed_feed(1.6)],
                   topics.IGNITER_CMD: [{"fire": True}] if k == 0 else []}
     assert true[-1] > 20e5
     assert 101325.0 < sensed[-1] < true[-1]
@@ -153,7 +153,7 @@ def test_thrust_curve_mode(tmp_path):
     m = Motor(build(MotorParams, {"mode": "thrust_curve", "thrust_curve": {"file": str(eng)},
                                   "ignition": {"ignition_delay_s": 0.0}}))
     states = static_fire(m, lambda t: 0.0, 6.0, 0.005)
-    assert states[-1]["total_impulse_ns"] == pytest.approx(500.0, rel=1e-9)
+    assert states[-1]["total_impulse_n_s"] == pytest.approx(500.0, rel=1e-9)
     assert states[-1]["propellant_mass_kg"] == pytest.approx(0.0, abs=1e-9)
     assert max(s["thrust_n"] for s in states) == pytest.approx(1000.0, rel=0.02)
     # burning while the curve runs (1 s from ignition), not after it; the igniter is spent
@@ -259,7 +259,7 @@ def _drive(motor, steps: int, flow) -> list[dict]:
     outputs, inputs = [], {}
     for k in range(steps):
         outputs.append(motor.step(k * 5_000_000, inputs))
-        inputs = {topics.FEED_STATE: [{"oxidiser_mass_flow_kg_s": flow(k * 0.005)}],
+        inputs = {topics.FEED_STATE: [prescribed_feed(flow(k * 0.005))],
                   topics.ENVIRONMENT: [{"ambient_pressure_pa": 101325.0 - 20.0 * k}]}
         if k == 2:
             inputs[topics.IGNITER_CMD] = [{"fire": True}]
@@ -309,7 +309,7 @@ def test_chamber_pressure_sensor_is_the_transducer_model(mode, n2o_table, tmp_pa
     else:
         eng = tmp_path / "m.eng"
         eng.write_text("T 75 500 0 1.5 3.0 X\n0.5 1000.0\n1.0 0.0\n")
-        m = Motor(build(MotorParams, {"mode": "thrust_curve", "seed": 0,
+        m = Motor(build(MotorParams, {"mode": "thrust_curve",
                                       "thrust_curve": {"file": str(eng)},
                                       "chamber_pressure_sensor": sensor}))
     outputs = _drive(m, 300, lambda t: 1.6)

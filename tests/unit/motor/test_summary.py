@@ -34,7 +34,7 @@ def test_known_answers():
     assert s["peak_thrust_time_s"] == pytest.approx(2.0)
     assert s["peak_chamber_pressure_pa"] == pytest.approx(20000.0)
     # trapezoid of the piecewise-linear curve is exact: 2000 + 12000 + 2000
-    assert s["total_impulse_ns"] == pytest.approx(16000.0, rel=1e-9)
+    assert s["total_impulse_n_s"] == pytest.approx(16000.0, rel=1e-9)
     # above 100 N: from t = 0.11 s (first sample > 100) to t = 9.89 s
     assert s["burn_time_s"] == pytest.approx(9.89 - 0.11, abs=1e-9)
     assert s["liquid_depletion_time_s"] == pytest.approx(7.0)

@@ -25,7 +25,7 @@ def test_eng_triangle(tmp_path):
     path.write_text(ENG)
     c = tc.load(path)
     assert c.propellant_mass_kg == 1.5 and c.name == "TEST"
-    assert c.total_impulse_ns == pytest.approx(500.0, rel=1e-12)      # 0.5 * 1 s * 1000 N
+    assert c.total_impulse_n_s == pytest.approx(500.0, rel=1e-12)      # 0.5 * 1 s * 1000 N
     assert c.thrust_at(0.25) == pytest.approx(500.0)
     assert c.thrust_at(1.5) == 0.0
     assert c.impulse_to(0.5) == pytest.approx(250.0)
@@ -39,7 +39,7 @@ def test_csv_needs_mass(tmp_path):
     with pytest.raises(ParameterError):
         tc.load(path)
     c = tc.load(path, 0.4)
-    assert c.total_impulse_ns == pytest.approx(0.5 * 0.1 * 100 * 2 + 1.9 * 100)
+    assert c.total_impulse_n_s == pytest.approx(0.5 * 0.1 * 100 * 2 + 1.9 * 100)
     assert c.burn_time_s == pytest.approx(2.1)
 
 
@@ -139,7 +139,7 @@ def test_long_curves_equal_numpy_and_the_exact_integral(points):
     rng = random.Random(points)
     for _ in range(20):
         curve = _random_curve(rng, points)
-        total = curve.total_impulse_ns
+        total = curve.total_impulse_n_s
         for t_s in _queries(rng, curve)[::3]:
             thrust, impulse, left = curve.state_at(t_s)
             ref = _reference(curve, t_s)
@@ -157,6 +157,6 @@ def test_curve_is_a_frozen_parameter_object():
     with pytest.raises(AttributeError):
         a.propellant_mass_kg = 2.0
     b = dataclasses.replace(a, thrust_n=(2000.0, 0.0))
-    assert b.total_impulse_ns == pytest.approx(1000.0) and a.total_impulse_ns == 500.0
+    assert b.total_impulse_n_s == pytest.approx(1000.0) and a.total_impulse_n_s == 500.0
     c = tc.ThrustCurve((0, 1, 2), (0, 10, 0), 1)               # ints are taken as floats
     assert c.state_at(0.5) == (5.0, 1.25, 1 * (1.0 - 1.25 / 10.0))
