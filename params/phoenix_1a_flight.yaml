@@ -130,7 +130,11 @@ oxidiser_feed:
   ros__parameters:
     mode: real                   # real (CoolProp) or ideal (HRPC eqs 1-11); validate runs both
     method: tank                 # self-pressurising blowdown (HRPC flow method 3)
-    max_substep_s: 0.005
+    # The tank's RK4 substep. The motor integrates the injector against its chamber (the
+    # stiff part); the tank only gives up what the motor drew, at a constant rate over the
+    # step, and changes over seconds: one substep per bus step up to 20 ms (the 1/5/10/20 ms
+    # buses agree within 0.2 %, tests/validation/test_bus_step.py).
+    max_substep_s: 0.02
     # 20.8 kg N2O + 0.022 kg He reach 65 bar (Table 2 initial pressure) at the fill
     # temperature solved per tank model: 298.05 K (ideal) / 299.43 K (real).
     fill_pressure_pa: 6.5e+6

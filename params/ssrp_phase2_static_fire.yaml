@@ -33,7 +33,11 @@ oxidiser_feed:
   ros__parameters:
     mode: real                   # real (CoolProp) or ideal (HRPC eqs 1-11); validate runs both
     method: tank                 # self-pressurising blowdown (HRPC flow method 3)
-    max_substep_s: 0.005
+    # The tank's RK4 substep. The motor integrates the injector against its chamber (the
+    # stiff part); the tank only gives up what the motor drew, at a constant rate over the
+    # step, and changes over seconds: one substep per bus step up to 20 ms (the 1/5/10/20 ms
+    # buses agree within 0.2 %, tests/validation/test_bus_step.py).
+    max_substep_s: 0.02
     fill_pressure_pa: 0.0        # 0: use tank.temperature_k (no helium to set a pressure)
     tank_length_m: 1.2           # assumed internal length (only for liquid_column_length_m)
     tank:

@@ -140,9 +140,9 @@ oxidiser_feed:
   ros__parameters:
     method: tank
     mode: real                    # CoolProp equilibrium tank
-    max_substep_s: 0.005          # converged: 2.5 / 5 / 10 ms give an apogee of 2921.65 /
-                                  # 2921.78 / 2922.07 m (the spread of up to 120 m seen
-                                  # before came from re-condensed mist drawn as liquid)
+    max_substep_s: 0.02           # the tank's RK4 substep: the motor integrates the
+                                  # injector against its chamber, the tank only gives up
+                                  # what the motor drew (see phoenix_1a_flight.yaml)
     tank:
       volume_m3: 2.7235e-3        # 72 % liquid fill at 293.15 K (see header)
       n2o_mass_kg: 1.66           # Table 2

@@ -141,7 +141,7 @@ class MotorParams:
     acs: AcsBankParams = field(default_factory=AcsBankParams)
     chamber_pressure_sensor: pt.TransducerParams = field(default_factory=pt.TransducerParams)
     default_ambient_pressure_pa: float = SEA_LEVEL_PA
-    max_substep_s: float = 5.0e-3
+    max_substep_s: float = 2.0e-2
     min_substep_s: float = 1.0e-5
     substep_tolerance: float = 2.0e-4
     step_s: float = 0.005

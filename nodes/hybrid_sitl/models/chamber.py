@@ -18,14 +18,16 @@ oxidiser passes through cold: it is drawn (``ChamberOutputs.oxidiser_drawn_kg``)
 nothing to the chamber.
 
 Integration (the chamber time constant is ~ms, stiff against a 1-20 ms bus): every equation
-is linear in its own state, dP/dt = a - b P and dM/dt = s - c M; the inflow is linearised
-about each stage's pressure, m_ox(P) = m_i + s_i (P - P_i), which moves -A s_i into b (A =
-k RT / Vc), so each substep advances them with the exact exponential solution for frozen
-(a, b, s, c), as a two-stage predictor-corrector (exponential Heun). It is stable for any
-substep; accuracy converges with the substep (tests/unit/motor/test_convergence.py). The
-difference between predictor and corrector pressures is returned as a local error estimate
-for substep-size control. The oxidiser drawn over a substep is the corrector's mean inflow
-times the substep, the same mass the chamber's oxidiser-gas equation receives.
+is linear in its own state, dP/dt = a - b P and dM/dt = s - c M. The inflow and the nozzle
+flow are linearised about each stage's pressure, m(P) = m_i + s_i (P - P_i), which moves
+A (s_noz - s_ox) into b (A = k RT / Vc; s_noz = m/P when choked, the subsonic flow's much
+steeper slope near the ambient otherwise). Each substep advances the equations with the
+exact exponential solution for frozen (a, b, s, c), as a two-stage predictor-corrector
+(exponential Heun). It is stable for any substep; accuracy converges with the substep
+(tests/unit/motor/test_convergence.py). The difference between predictor and corrector
+pressures is returned as a local error estimate for substep-size control. The oxidiser
+drawn over a substep is the corrector's mean inflow times the substep, the same mass the
+chamber's oxidiser-gas equation receives.
 
 An unlit chamber that has emptied to the ambient pressure stays there (:func:`at_ambient`):
 it is open to the ambient through the throat with an emptying time of milliseconds, so it
@@ -120,6 +122,7 @@ class ChamberOutputs:
     oxidiser_mass_flow_kg_s: float = 0.0
     oxidiser_slope_kg_s_pa: float = 0.0
     oxidiser_drawn_kg: float = 0.0
+    nozzle_slope_kg_s_pa: float = 0.0
 
 
 def volume_m3(grain: grain_model.GrainParams, chamber: ChamberParams, radius_m: float) -> float:
@@ -155,25 +158,41 @@ def chamber_of_ratio(state: ChamberState, fallback: float) -> float:
 
 
 def _coefficients(state: ChamberState, props: ThermoProps, nozzle: nozzle_model.NozzleResult,
-                  grain: grain_model.GrainParams, chamber: ChamberParams, c_star: float,
-                  mass_in: float, slope: float, regression: float) -> tuple[float, float, float]:
-    """(a, b, c) with dP/dt = a - b P (eq. 17, the inflow ``mass_in`` linearised with its
-    ``slope`` about the state's pressure) and dM/dt = s - c M (eqs 19-20)."""
+                  nozzle_slope: float, grain: grain_model.GrainParams, chamber: ChamberParams,
+                  c_star: float, mass_in: float, slope: float,
+                  regression: float) -> tuple[float, float, float]:
+    """(a, b, c) with dP/dt = a - b P (eq. 17, the inflow ``mass_in`` and the nozzle flow
+    linearised with their slopes about the state's pressure) and dM/dt = s - c M (eqs
+    19-20)."""
     k = props.gamma
     rt = (c_star * vandenkerckhove(k)) ** 2
     vol = volume_m3(grain, chamber, state.port_radius_m)
     dvdt = grain_model.burning_area_m2(grain, state.port_radius_m) * regression
-    pc = max(state.pressure_pa, 1.0)
-    out_per_pa = nozzle.mass_flow_kg_s / pc
+    pc = state.pressure_pa
     krt_v = k * rt / vol
-    a = krt_v * (mass_in - slope * state.pressure_pa)
-    b = krt_v * (out_per_pa - slope) + k * dvdt / vol - state.gamma_rate_1_s / (k - 1.0)
+    a = krt_v * (mass_in - slope * pc - (nozzle.mass_flow_kg_s - nozzle_slope * pc))
+    b = krt_v * (nozzle_slope - slope) + k * dvdt / vol - state.gamma_rate_1_s / (k - 1.0)
     stored = state.oxidiser_gas_kg + state.fuel_gas_kg
     c = nozzle.mass_flow_kg_s / stored if stored > 0.0 else 0.0
     return a, b, c
 
 
-_Stage = tuple[float, float, float, float, float, ThermoProps, nozzle_model.NozzleResult]
+_Stage = tuple[float, float, float, float, float, ThermoProps, nozzle_model.NozzleResult,
+               float]
+
+
+def _nozzle_slope(nozzle: nozzle_model.NozzleParams, noz: nozzle_model.NozzleResult,
+                  pressure_pa: float, ambient_pressure_pa: float, props: ThermoProps,
+                  c_star: float) -> float:
+    """dm_noz/dPc: m/Pc when choked (the flow is Pc A_t / c*); a one-sided difference when
+    subsonic, where the flow goes as sqrt(Pc - Pa) and its slope far exceeds m/Pc near the
+    ambient (linearised through the origin instead, the emptying chamber is stiff)."""
+    if noz.regime == nozzle_model.REGIME_SUBSONIC:
+        dp = 1e-3 * (pressure_pa - ambient_pressure_pa)
+        up = nozzle_model.evaluate(nozzle, pressure_pa + dp, ambient_pressure_pa, props.gamma,
+                                   c_star, props.cf_optimum, props.exit_pressure_ratio)
+        return (up.mass_flow_kg_s - noz.mass_flow_kg_s) / dp
+    return noz.mass_flow_kg_s / max(pressure_pa, 1.0)
 
 
 def substep(state: ChamberState, inflow: Inflow, lit: bool,
@@ -195,21 +214,22 @@ def substep(state: ChamberState, inflow: Inflow, lit: bool,
         m_f = grain_model.fuel_mass_flow_kg_s(grain, st.port_radius_m, r)
         of = chamber_of_ratio(st, m_ox / m_f if m_f > 0.0 else math.inf)
         props = table.props(of, st.pressure_pa) if lit else frozen_props
+        c_star = eta * props.c_star_m_s
         noz = nozzle_model.evaluate(nozzle, st.pressure_pa, ambient_pressure_pa, props.gamma,
-                                    eta * props.c_star_m_s, props.cf_optimum,
-                                    props.exit_pressure_ratio)
-        return m_ox, slope, r, m_f, of, props, noz
+                                    c_star, props.cf_optimum, props.exit_pressure_ratio)
+        return m_ox, slope, r, m_f, of, props, noz, _nozzle_slope(
+            nozzle, noz, st.pressure_pa, ambient_pressure_pa, props, c_star)
 
     key = (inflow.key, lit, ambient_pressure_pa)
     if previous is not None and previous.key == key:
-        ox0, s0, r0, mf0, p0, n0 = (previous.oxidiser_mass_flow_kg_s,
-                                    previous.oxidiser_slope_kg_s_pa,
-                                    previous.regression_rate_m_s, previous.fuel_mass_flow_kg_s,
-                                    previous.props, previous.nozzle)
+        ox0, s0, r0, mf0, p0, n0, ns0 = (
+            previous.oxidiser_mass_flow_kg_s, previous.oxidiser_slope_kg_s_pa,
+            previous.regression_rate_m_s, previous.fuel_mass_flow_kg_s, previous.props,
+            previous.nozzle, previous.nozzle_slope_kg_s_pa)
     else:
-        ox0, s0, r0, mf0, _of0, p0, n0 = evaluate(state)
+        ox0, s0, r0, mf0, _of0, p0, n0, ns0 = evaluate(state)
     in0, sl0 = (ox0, s0) if lit else (0.0, 0.0)
-    a0, b0, c0 = _coefficients(state, p0, n0, grain, chamber, eta * p0.c_star_m_s,
+    a0, b0, c0 = _coefficients(state, p0, n0, ns0, grain, chamber, eta * p0.c_star_m_s,
                                in0 + mf0, sl0, r0)
     r_lim = grain_model.burnout_port_radius_m(grain)
     pred = ChamberState(
@@ -218,9 +238,9 @@ def substep(state: ChamberState, inflow: Inflow, lit: bool,
         _expo(state.oxidiser_gas_kg, in0, c0, dt_s),
         _expo(state.fuel_gas_kg, mf0, c0, dt_s),
         state.gamma, state.gamma_rate_1_s)
-    ox1, s1, r1, mf1, _of1, p1, n1 = evaluate(pred)
+    ox1, s1, r1, mf1, _of1, p1, n1, ns1 = evaluate(pred)
     in1, sl1 = (ox1, s1) if lit else (0.0, 0.0)
-    a1, b1, c1 = _coefficients(pred, p1, n1, grain, chamber, eta * p1.c_star_m_s,
+    a1, b1, c1 = _coefficients(pred, p1, n1, ns1, grain, chamber, eta * p1.c_star_m_s,
                                in1 + mf1, sl1, r1)
     a, b, c = 0.5 * (a0 + a1), 0.5 * (b0 + b1), 0.5 * (c0 + c1)
     mf = 0.5 * (mf0 + mf1)
@@ -232,12 +252,12 @@ def substep(state: ChamberState, inflow: Inflow, lit: bool,
         _expo(state.oxidiser_gas_kg, ox_mean if lit else 0.0, c, dt_s),
         _expo(state.fuel_gas_kg, mf, c, dt_s),
         state.gamma, state.gamma_rate_1_s)
-    ox2, s2, r2, mf2, of2, p2, n2 = evaluate(new)
+    ox2, s2, r2, mf2, of2, p2, n2, ns2 = evaluate(new)
     gamma_rate = (p2.gamma - state.gamma) / dt_s if lit else 0.0
     new = ChamberState(new.pressure_pa, new.port_radius_m, new.oxidiser_gas_kg,
                        new.fuel_gas_kg, p2.gamma, gamma_rate)
     err = abs(new.pressure_pa - pred.pressure_pa) / max(new.pressure_pa, 1.0)
-    return new, ChamberOutputs(r2, mf2, n2, p2, of2, key, err, ox2, s2, ox_mean * dt_s)
+    return new, ChamberOutputs(r2, mf2, n2, p2, of2, key, err, ox2, s2, ox_mean * dt_s, ns2)
 
 
 def at_ambient(state: ChamberState, ambient_pressure_pa: float,

@@ -68,6 +68,7 @@ __all__ = ["Drawn", "FeedParams", "FeedReport", "FeedState", "PropertyMemo",
 Mode = Literal["ideal", "real"]
 REGULATED = ("constant_tank_pressure", "polynomial_tank_pressure")
 REGULATED_EMPTY = 1e-12   # a regulated tank with less liquid than this fraction of the load
+DRAWN_TOLERANCE = 1e-12   # a coupled draw below this fraction of the load waits a step
 
 
 
@@ -274,8 +275,12 @@ def step(s: FeedState, p: FeedParams, dt_s: float, chamber_pressure_pa: float,
     before = _expelled(props(s.tank, s.burn_time_s))
     out = None
     if drawn is not None:
-        out = TankOutflow((drawn.n2o_kg - before[0]) / dt_s,
-                          (drawn.helium_kg - before[1]) / dt_s)
+        # What is owed below a 1e-12 share of the load is rounding (the tank's expelled
+        # totals are sums of RK4 increments): it stays owed, so nothing is lost.
+        owed_n2o, owed_he = drawn.n2o_kg - before[0], drawn.helium_kg - before[1]
+        tiny = DRAWN_TOLERANCE * (p.tank.n2o_mass_kg + p.tank.helium_mass_kg)
+        out = TankOutflow(owed_n2o / dt_s if abs(owed_n2o) > tiny else 0.0,
+                          owed_he / dt_s if abs(owed_he) > tiny else 0.0)
     n = max(1, math.ceil(dt_s / p.max_substep_s - 1e-9))
     h = dt_s / n
     tank, pos, t_burn, started = s.tank, s.valve_position, s.burn_time_s, s.valve_started

@@ -30,8 +30,10 @@ Two property sources, one per tank model:
 
 from __future__ import annotations
 
+import bisect
 import math
 import os
+from collections.abc import Callable
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
@@ -41,7 +43,8 @@ import numpy as np
 __all__ = [
     "HELIUM_CP_J_MOL_K", "HELIUM_CV_J_MOL_K", "HELIUM_MOLAR_MASS_KG_MOL", "N2O_CRITICAL_P_PA",
     "N2O_CRITICAL_T_K", "N2O_MOLAR_MASS_KG_MOL", "N2O_TRIPLE_T_K", "RU_J_MOL_K", "SatProps",
-    "SaturationTable", "aluminium_cp_j_kg_k", "aluminium_energy_j_kg", "perry_dhvap_j_mol",
+    "SaturationTable", "aluminium_cp_j_kg_k", "aluminium_energy_j_kg", "cache_path",
+    "disk_cached", "perry_dhvap_j_mol",
     "perry_dpvap_dt_pa_k", "perry_liquid_cp_j_mol_k", "perry_liquid_molar_volume_m3_mol",
     "perry_liquid_molar_volume_slope_m3_mol_k", "perry_vapour_cp_j_mol_k",
     "perry_vapour_cv_j_mol_k", "perry_vapour_pressure_pa", "saturation_table",
@@ -214,13 +217,43 @@ class SaturationTable:
         return np.interp(p_pa, self.columns[P], self.temperature_k)
 
     def temperature_at_vapour_density(self, rho_kg_m3: float) -> float:
-        """Temperature at which saturated vapour has density ``rho_kg_m3`` (dew point)."""
-        return float(np.interp(rho_kg_m3, self.columns[RHO_V], self.temperature_k))
+        """Temperature at which saturated vapour has density ``rho_kg_m3`` (dew point;
+        clamped to the table: the vapour density rises monotonically with T)."""
+        col = self._py[RHO_V]
+        i = bisect.bisect_right(col, rho_kg_m3) - 1
+        if i < 0:
+            return self.t_min_k
+        if i >= len(col) - 1:
+            return self.t_max_k
+        f = (rho_kg_m3 - col[i]) / (col[i + 1] - col[i])
+        return self.t_min_k + (i + f) * self.dt_k
 
 
-def _cache_path() -> Path:
+def cache_path(name: str) -> Path:
+    """Where a property table ``name`` is cached: ``$HYBRID_SITL_CACHE`` (default
+    ``~/.cache/hybrid_sitl``)."""
     root = os.environ.get("HYBRID_SITL_CACHE") or Path.home() / ".cache" / "hybrid_sitl"
-    return Path(root) / f"n2o_saturation_{_TABLE_VERSION}.npz"
+    return Path(root) / name
+
+
+def disk_cached(name: str, build: Callable[[], dict[str, np.ndarray]]) -> dict[str, np.ndarray]:
+    """The arrays of table ``name`` (an .npz file under :func:`cache_path`): loaded, else
+    built and saved. A file that cannot be read or written only costs the rebuild."""
+    path = cache_path(name)
+    try:
+        with np.load(path) as data:
+            return {k: data[k] for k in data.files}
+    except (OSError, KeyError, ValueError):
+        pass
+    arrays = build()
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        tmp = path.with_suffix(f".{os.getpid()}.tmp.npz")
+        np.savez(tmp, **arrays)
+        os.replace(tmp, path)
+    except OSError:
+        pass
+    return arrays
 
 
 @lru_cache(maxsize=1)
@@ -230,18 +263,9 @@ def saturation_table() -> SaturationTable:
     The cache lives in ``$HYBRID_SITL_CACHE`` (default ``~/.cache/hybrid_sitl``); a file that
     cannot be read or written only costs the rebuild (CoolProp import, ~3 s).
     """
-    path = _cache_path()
-    try:
-        with np.load(path) as data:
-            return SaturationTable(data["rows"], float(data["t_min_k"]), float(data["dt_k"]))
-    except (OSError, KeyError, ValueError):
-        pass
-    table = SaturationTable.from_coolprop()
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        tmp = path.with_suffix(f".{os.getpid()}.tmp.npz")
-        np.savez(tmp, rows=table.rows, t_min_k=table.t_min_k, dt_k=table.dt_k)
-        os.replace(tmp, path)
-    except OSError:
-        pass
-    return table
+    def build() -> dict[str, np.ndarray]:
+        t = SaturationTable.from_coolprop()
+        return {"rows": t.rows, "t_min_k": np.asarray(t.t_min_k), "dt_k": np.asarray(t.dt_k)}
+
+    data = disk_cached(f"n2o_saturation_{_TABLE_VERSION}.npz", build)
+    return SaturationTable(data["rows"], float(data["t_min_k"]), float(data["dt_k"]))

@@ -28,8 +28,6 @@ from dataclasses import dataclass
 from functools import lru_cache
 from typing import Literal
 
-from scipy.optimize import brentq
-
 from hybrid_sitl.models.errors import require, require_positive
 from hybrid_sitl.models.thermochem import vandenkerckhove
 
@@ -96,17 +94,48 @@ def mach_from_pressure_ratio(p_over_p0: float, gamma: float) -> float:
                          0.0))
 
 
+_LAST_ROOT: dict[tuple[float, bool], float] = {}   # warm starts: gamma changes little
+
+
 @lru_cache(maxsize=4096)
 def mach_from_area_ratio(eps: float, gamma: float, supersonic: bool) -> float:
-    """Root of the area-Mach relation (subsonic or supersonic branch)."""
+    """Root of the area-Mach relation (subsonic or supersonic branch).
+
+    Newton on ln(A/A*) - ln(eps), d ln(A/A*)/dM = 2 (M^2 - 1) / (M (2 + (k - 1) M^2)), kept
+    inside the branch's bracket (1, 200) or (0, 1) by bisection, from the last root found
+    for this area ratio (or the branch's asymptote); converged to 1e-15.
+    """
     require(eps >= 1.0, "expansion_ratio", eps, "must be >= 1")
     if eps == 1.0:
         return 1.0
-    def f(m):
-        return (math.log(area_ratio(m, gamma)) - math.log(eps))
-    if supersonic:
-        return brentq(f, 1.0 + 1e-12, 200.0, xtol=1e-13, rtol=1e-13)
-    return brentq(f, 1e-12, 1.0 - 1e-12, xtol=1e-15, rtol=1e-13)
+    k = gamma
+    target = math.log(eps)
+    lo, hi = (1.0, 200.0) if supersonic else (0.0, 1.0)
+    m = _LAST_ROOT.get((eps, supersonic), 0.0)
+    if not lo < m < hi:
+        # The large-M asymptote A/A* ~ c q M^(2/(k-1)), or the small-M one c / M.
+        c = (2.0 / (k + 1.0)) ** (0.5 * (k + 1.0) / (k - 1.0))
+        q = (0.5 * (k - 1.0)) ** (0.5 * (k + 1.0) / (k - 1.0))
+        m = min(max((eps / (c * q)) ** (0.5 * (k - 1.0)), 1.0 + 1e-6), hi - 1e-6) \
+            if supersonic else min(max(c / eps, 1e-12), 1.0 - 1e-6)
+    for _ in range(60):
+        f = math.log(area_ratio(m, k)) - target
+        # ln(A/A*) decreases on the subsonic branch, increases on the supersonic one
+        if (f > 0.0) == supersonic:
+            hi = m
+        else:
+            lo = m
+        slope = 2.0 * (m * m - 1.0) / (m * (2.0 + (k - 1.0) * m * m))
+        step = f / slope if slope != 0.0 else 0.0
+        new = m - step
+        if not lo < new < hi:
+            new = 0.5 * (lo + hi)
+        if abs(new - m) <= 1e-15 * max(m, 1e-300):
+            m = new
+            break
+        m = new
+    _LAST_ROOT[(eps, supersonic)] = m
+    return m
 
 
 @lru_cache(maxsize=4096)

@@ -23,7 +23,6 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
-from scipy.linalg import expm
 
 from hybrid_sitl.models.errors import require, require_non_negative, require_positive
 
@@ -62,6 +61,23 @@ def initial_state(pressure_pa: float) -> TransducerState:
     return TransducerState(pressure_pa, 0.0)
 
 
+def _expm(m: np.ndarray) -> np.ndarray:
+    """Matrix exponential by scaling and squaring of a Taylor series (the 3 x 3 of the ZOH;
+    scipy.linalg.expm would cost the run its import). Scaled to a norm below 0.5, 20 terms
+    leave a truncation error below 1e-17 relative; tests check it against scipy."""
+    norm = float(np.max(np.sum(np.abs(m), axis=1)))
+    squarings = max(0, math.ceil(math.log2(norm / 0.5))) if norm > 0.5 else 0
+    x = m / 2.0 ** squarings
+    term = np.eye(len(m))
+    out = term.copy()
+    for n in range(1, 21):
+        term = term @ x / n
+        out = out + term
+    for _ in range(squarings):
+        out = out @ out
+    return out
+
+
 @lru_cache(maxsize=64)
 def _zoh(zeta: float, wn: float, dt_s: float) -> tuple[float, float, float, float, float, float]:
     """The zero-order-hold discretisation over ``dt_s`` as floats (a_yy, a_yv, b_y, a_vy,
@@ -71,7 +87,7 @@ def _zoh(zeta: float, wn: float, dt_s: float) -> tuple[float, float, float, floa
     m = np.zeros((3, 3))
     m[:2, :2] = a * dt_s
     m[:2, 2:] = b * dt_s
-    e = expm(m)
+    e = _expm(m)
     return (float(e[0, 0]), float(e[0, 1]), float(e[0, 2]),
             float(e[1, 0]), float(e[1, 1]), float(e[1, 2]))
 

@@ -88,3 +88,4 @@ class TankProperties:
     n2o_expelled_kg: float
     helium_expelled_kg: float
     outlet_n2o_mass_fraction: float = 1.0   # N2O share of what the outlet passes
+    n2o_outflow_enthalpy_j_kg: float = 0.0  # h of the N2O leaving (real-fluid tank)

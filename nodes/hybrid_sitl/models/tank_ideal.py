@@ -26,8 +26,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from scipy.optimize import brentq
-
 from hybrid_sitl.models.errors import ParameterError
 from hybrid_sitl.models.n2o_properties import (
     HELIUM_CP_J_MOL_K,
@@ -45,6 +43,7 @@ from hybrid_sitl.models.n2o_properties import (
     perry_vapour_cv_j_mol_k,
     perry_vapour_pressure_pa,
 )
+from hybrid_sitl.models.roots import bracketed_root
 from hybrid_sitl.models.tank_common import Phase, TankOutflow, TankParams, TankProperties
 
 __all__ = ["IdealTankRate", "IdealTankState", "derivative", "fill_temperature_k",
@@ -137,7 +136,8 @@ def fill_temperature_k(p: TankParams, pressure_pa: float) -> float:
     """The fill temperature at which the load reaches ``pressure_pa`` (eq. 11 at t = 0).
 
     With helium, P_T = P*(T) + n_He Ru T / V_g (eqs 4-6 and 11): the N2O vapour pressure plus
-    the helium partial pressure in the ullage. Monotonic in T, solved by Brent's method.
+    the helium partial pressure in the ullage. Monotonic in T, solved by bracketed root
+    finding (models/roots.py).
     """
     lo, hi = 190.0, 309.0
 
@@ -148,7 +148,7 @@ def fill_temperature_k(p: TankParams, pressure_pa: float) -> float:
         raise ParameterError("fill_pressure_pa", pressure_pa,
                              f"must be between {_pressure_at_fill(p, lo):.4g} and "
                              f"{_pressure_at_fill(p, hi):.4g} Pa for this load (ideal model)")
-    t = brentq(f, lo, hi, xtol=1e-9)
+    t = bracketed_root(f, lo, hi, xtol=1e-9)
     _check_fill(p, t)
     return t
 

@@ -15,7 +15,8 @@ follows from the volume constraint m_l / rho_l + m_v / rho_v = V_T and U(T) = U:
 
 - two-phase (U below its value at the dew point, where all N2O is saturated vapour):
   saturation table (``n2o_properties.SaturationTable``);
-- superheated vapour (liquid gone): CoolProp (T, rho) states, Newton on T.
+- superheated vapour (liquid gone): CoolProp (T, rho) states (tabulated once and cached,
+  ``n2o_vapour``), Newton on T.
 
 The liquid-vapour transition is therefore a property of the state, not an event. N2O is a
 wet fluid: the vapour expanding after the liquid is gone re-condenses a little at the dew
@@ -31,13 +32,11 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
-from functools import lru_cache
-from typing import Any
-
-from scipy.optimize import brentq
 
 from hybrid_sitl.models.errors import ParameterError
 from hybrid_sitl.models.n2o_properties import (
+    H_L,
+    H_V,
     HELIUM_CP_J_MOL_K,
     HELIUM_CV_J_MOL_K,
     HELIUM_MOLAR_MASS_KG_MOL,
@@ -53,6 +52,8 @@ from hybrid_sitl.models.n2o_properties import (
     perry_vapour_cp_j_mol_k,
     saturation_table,
 )
+from hybrid_sitl.models.n2o_vapour import vapour_state, vapour_table
+from hybrid_sitl.models.roots import bracketed_root
 from hybrid_sitl.models.tank_common import Phase, TankOutflow, TankParams, TankProperties
 
 __all__ = ["RealTankRate", "RealTankState", "derivative", "fill_temperature_k",
@@ -102,21 +103,15 @@ class RealTankState:
         return self
 
 
-@lru_cache(maxsize=1)
-def _coolprop_state() -> Any:
-    import CoolProp.CoolProp as CP  # slow (seconds): see warm_up()
-
-    return CP, CP.AbstractState("HEOS", "NitrousOxide")
-
-
 def warm_up() -> None:
-    """Load CoolProp now (at start-up), not at the first vapour-phase step of a run, where
-    the seconds it takes would stall a lockstep graph."""
-    _coolprop_state()
+    """Load the property tables now (at start-up; from the disk cache, or built with
+    CoolProp the first time), not at the first vapour-phase step of a run, where the seconds
+    a build takes would stall a lockstep graph."""
+    saturation_table()
+    vapour_table()
 
 
 _TWO_PHASE_COLS = (P, RHO_L, RHO_V, U_L, U_V)
-_LIQUID_COLS = (U_L, RHO_L)
 _RL, _RV = 1, 2   # positions in a _two_phase row
 
 
@@ -132,13 +127,12 @@ def _two_phase(m: float, m_he: float, t: float,
 
 
 def _superheated(m: float, m_he: float, t: float,
-                 p: TankParams) -> tuple[float, float, float, float, float, float]:
-    """(energy, dU/dT, N2O pressure, N2O h, N2O cp, N2O cv) of superheated vapour at T."""
-    cp_mod, st = _coolprop_state()
-    st.update(cp_mod.DmassT_INPUTS, m / p.volume_m3, t)
-    u = m * st.umass() + m_he * CV_HE * t + p.wall_mass_kg * aluminium_energy_j_kg(t)
-    du = m * st.cvmass() + m_he * CV_HE + p.wall_mass_kg * aluminium_cp_j_kg_k(t)
-    return u, du, st.p(), st.hmass(), st.cpmass(), st.cvmass()
+                 p: TankParams) -> tuple[float, float, float, float]:
+    """(energy, dU/dT, N2O pressure, N2O h) of superheated vapour at T (``n2o_vapour``)."""
+    u_n2o, du_n2o, p_n2o, h_n2o = vapour_state(t, m / p.volume_m3)
+    u = m * u_n2o + m_he * CV_HE * t + p.wall_mass_kg * aluminium_energy_j_kg(t)
+    du = m * du_n2o + m_he * CV_HE + p.wall_mass_kg * aluminium_cp_j_kg_k(t)
+    return u, du, p_n2o, h_n2o
 
 
 def _check_fill(p: TankParams, t: float) -> None:
@@ -162,13 +156,15 @@ def fill_temperature_k(p: TankParams, pressure_pa: float) -> float:
     """The fill temperature at which the load reaches ``pressure_pa``.
 
     P_T(T) = P_sat(T) + m_He Ru T / (MW_He V_ullage(T)), V_ullage from the saturated split
-    of the N2O load (liquid and vapour densities at T). Monotonic in T; Brent's method.
+    of the N2O load (liquid and vapour densities at T). Monotonic in T; bracketed root
+    finding (models/roots.py).
     """
     tab = saturation_table()
     lo = 190.0
     hi = tab.t_max_k - 0.05
     # Above the temperature where the liquid fills the tank the load is overfilled.
-    t_full = brentq(lambda t: p.n2o_mass_kg / tab.row(t)[RHO_L] - 0.999 * p.volume_m3, lo, hi) \
+    t_full = bracketed_root(lambda t: p.n2o_mass_kg / tab.row(t)[RHO_L] - 0.999 * p.volume_m3,
+                            lo, hi) \
         if p.n2o_mass_kg / tab.row(hi)[RHO_L] > 0.999 * p.volume_m3 else hi
 
     def f(t: float) -> float:
@@ -178,7 +174,7 @@ def fill_temperature_k(p: TankParams, pressure_pa: float) -> float:
         raise ParameterError("fill_pressure_pa", pressure_pa,
                              f"must be between {_fill_pressure(p, lo):.4g} and "
                              f"{_fill_pressure(p, t_full):.4g} Pa for this load (real model)")
-    t = brentq(f, lo, t_full, xtol=1e-9)
+    t = bracketed_root(f, lo, t_full, xtol=1e-9)
     _check_fill(p, t)
     return t
 
@@ -221,7 +217,7 @@ def _solve_two_phase(m: float, m_he: float, u: float, p: TankParams, t_hi: float
         return lo
     if f(t_hi) < 0.0:
         return t_hi
-    return brentq(f, lo, t_hi, xtol=1e-10)
+    return bracketed_root(f, lo, t_hi, xtol=1e-10)
 
 
 def _solve(s: RealTankState, p: TankParams) -> tuple[float, bool]:
@@ -230,8 +226,6 @@ def _solve(s: RealTankState, p: TankParams) -> tuple[float, bool]:
     m, m_he, u = max(s.n2o_kg, 1e-12), max(s.helium_kg, 0.0), s.energy_j
     rho_avg = m / p.volume_m3
     t_dew = tab.temperature_at_vapour_density(rho_avg)
-    if rho_avg >= tab.rows[-1][RHO_V]:
-        t_dew = tab.t_max_k
     if u <= _two_phase(m, m_he, t_dew, p)[1]:
         return _solve_two_phase(m, m_he, u, p, t_dew, s.temperature_hint_k), True
     t = max(s.temperature_hint_k, t_dew)
@@ -244,23 +238,27 @@ def _solve(s: RealTankState, p: TankParams) -> tuple[float, bool]:
     return t, False
 
 
+_PROPS_COLS = (P, RHO_L, U_L)
+_ENTHALPY_COLS = (H_L, H_V)
+
+
 def properties(s: RealTankState, p: TankParams) -> TankProperties:
     """Temperature, pressure, split and the rest of the reported state."""
     t, two_phase = _solve(s, p)
     m, m_he = max(s.n2o_kg, 0.0), max(s.helium_kg, 0.0)
     n_he = m_he / MW_HE
-    row = saturation_table().row(t)
-    p_sat = float(row[0])
+    p_sat, rho_l, u_l = saturation_table().values(t, _PROPS_COLS)
     if two_phase:
         m_v, _, _ = _two_phase(m, m_he, t, p)
         m_v = min(max(m_v, 0.0), m)
         m_l = m - m_v
-        v_l = m_l / row[RHO_L]
+        v_l = m_l / rho_l
         v_g = p.volume_m3 - v_l
         p_n2o = p_sat
+        h_vapour = 0.0
     else:
         m_v, m_l, v_l, v_g = m, 0.0, 0.0, p.volume_m3
-        p_n2o = _superheated(m, m_he, t, p)[2]
+        _, _, p_n2o, h_vapour = _superheated(m, m_he, t, p)
     # Orifice exponent of the ullage gas: ideal-gas heat capacities (Perry), mass-weighted.
     cp_v = perry_vapour_cp_j_mol_k(t) / MW
     cv_v = cp_v - RU_J_MOL_K / MW
@@ -270,15 +268,22 @@ def properties(s: RealTankState, p: TankParams) -> TankProperties:
     gamma = cp_gas / cv_gas if cv_gas > 0.0 else 1.3
     liquid_out = m_l > 0.0 and not s.liquid_depleted
     w = m / (m + m_he) if not liquid_out and m + m_he > 0.0 else 1.0
+    if liquid_out:
+        h_out = u_l + (p_n2o + p_he) / rho_l     # h_l + (P_T - P_sat) / rho_l
+    elif two_phase:          # mist and vapour leave as the equilibrium mixture
+        h_l, h_v = saturation_table().values(t, _ENTHALPY_COLS)
+        h_out = (m_l * h_l + m_v * h_v) / m if m > 0.0 else 0.0
+    else:
+        h_out = h_vapour
     return TankProperties(
         pressure_pa=p_n2o + p_he, temperature_k=t,
         phase=Phase.LIQUID if liquid_out else Phase.VAPOUR,
         liquid_mass_kg=m_l, vapour_mass_kg=m_v, helium_mass_kg=m_he,
-        liquid_density_kg_m3=float(row[RHO_L]), gas_density_kg_m3=(m_v + m_he) / v_g,
+        liquid_density_kg_m3=rho_l, gas_density_kg_m3=(m_v + m_he) / v_g,
         gas_gamma=gamma,
         vapour_pressure_pa=p_sat, helium_partial_pressure_pa=p_he, liquid_volume_m3=v_l,
         n2o_expelled_kg=s.n2o_out_kg, helium_expelled_kg=s.helium_out_kg,
-        outlet_n2o_mass_fraction=w)
+        outlet_n2o_mass_fraction=w, n2o_outflow_enthalpy_j_kg=h_out)
 
 
 def derivative(t_s: float, s: RealTankState, inputs: TankOutflow, p: TankParams,
@@ -287,20 +292,14 @@ def derivative(t_s: float, s: RealTankState, inputs: TankOutflow, p: TankParams,
 
     ``props`` (the :func:`properties` of ``s``) may be passed to skip the temperature solve.
     The liquid leaves with h_l + (P_T - P_sat) / rho_l = u_l + P_T / rho_l, vapour N2O with
-    its superheated enthalpy, helium with cp T.
+    its superheated enthalpy (``n2o_outflow_enthalpy_j_kg``), helium with cp T.
     """
     n2o, he = inputs.n2o_kg_s, inputs.helium_kg_s
     if n2o == 0.0 and he == 0.0:
         return RealTankRate(0.0, 0.0, 0.0, 0.0, 0.0)
     pr = props if props is not None else properties(s, p)
-    t = pr.temperature_k
-    if pr.phase is Phase.LIQUID:
-        ul, rl = saturation_table().values(t, _LIQUID_COLS)
-        h_n2o = ul + pr.pressure_pa / rl
-    else:
-        m = max(s.n2o_kg, 0.0)
-        h_n2o = _superheated(m, max(s.helium_kg, 0.0), t, p)[3] if m > 0.0 else 0.0
-    return RealTankRate(-n2o, -he, -(n2o * h_n2o + he * CP_HE * t), n2o, he)
+    energy = n2o * pr.n2o_outflow_enthalpy_j_kg + he * CP_HE * pr.temperature_k
+    return RealTankRate(-n2o, -he, -energy, n2o, he)
 
 
 def with_hint(s: RealTankState, t_k: float, liquid_left: bool = True) -> RealTankState:

@@ -27,7 +27,6 @@ from pathlib import Path
 from typing import Literal, Protocol
 
 import numpy as np
-from scipy.interpolate import CubicSpline
 
 from hybrid_sitl.models.errors import ModelWarning, ParameterError, require
 from hybrid_sitl.models.propellants import PropellantPair
@@ -178,6 +177,8 @@ class CstarGammaTable:
         require(bool(np.all(np.asarray(c_star_m_s) > 0)), "c_star_m_s", c_star_m_s,
                 "must all be > 0")
         require(bool(np.all(np.asarray(gamma) > 1)), "gamma", gamma, "must all be > 1")
+        from scipy.interpolate import CubicSpline  # only user tables pay scipy's import
+
         self.of_grid = of
         self._cstar = CubicSpline(of, np.asarray(c_star_m_s, float))
         self._gamma = CubicSpline(of, np.asarray(gamma, float))

@@ -98,3 +98,52 @@ def test_aluminium_energy_is_integral_of_cp() -> None:
     du = n2o.aluminium_energy_j_kg(300.0) - n2o.aluminium_energy_j_kg(250.0)
     assert du == pytest.approx(integral, rel=1e-9)
     assert n2o.aluminium_cp_j_kg_k(300.0) == pytest.approx(897.0, rel=0.01)
+
+
+def test_vapour_table_matches_coolprop_in_the_superheated_region() -> None:
+    """models/n2o_vapour (bilinear in u and z = p / (rho T), 0.5 K x 1 kg/m^3) against a
+    direct CoolProp (rho, T) state at 2000 random superheated states up to 40 K above the
+    dew line, 1-300 kg/m^3: u and p within 5e-5 relative (measured 1.2e-5 and 1.7e-5), h =
+    u + p / rho within 5e-5, and du/dT the cell's slope of u (a Newton on T converges)."""
+    from hybrid_sitl.models import n2o_vapour
+
+    tab = n2o_vapour.vapour_table()
+    st = CP.AbstractState("HEOS", "NitrousOxide")
+    rng = np.random.default_rng(11)
+    sat = n2o.saturation_table()
+    checked = 0
+    while checked < 2000:
+        rho = rng.uniform(1.0, 300.0)
+        t_dew = sat.temperature_at_vapour_density(rho)
+        if t_dew >= sat.t_max_k:          # above the critical density: no dew line
+            continue
+        t = rng.uniform(t_dew + 0.01, min(t_dew + 40.0, 329.0))
+        st.update(CP.DmassT_INPUTS, rho, t)
+        u, du, p, h = n2o_vapour.vapour_state(t, rho)
+        assert u == pytest.approx(st.umass(), rel=5e-5)
+        assert p == pytest.approx(st.p(), rel=5e-5)
+        assert h == pytest.approx(st.hmass(), rel=5e-5)
+        u2 = tab.state(t + 1e-6, rho)[0]
+        assert (u2 - u) / 1e-6 == pytest.approx(du, rel=1e-4)
+        checked += 1
+
+
+def test_vapour_state_outside_the_table_is_coolprop() -> None:
+    """Above 330 K the table ends: vapour_state asks CoolProp itself (1e-12)."""
+    from hybrid_sitl.models import n2o_vapour
+
+    assert not n2o_vapour.vapour_table().contains(340.0, 50.0)
+    u, du, p, h = n2o_vapour.vapour_state(340.0, 50.0)
+    st = CP.AbstractState("HEOS", "NitrousOxide")
+    st.update(CP.DmassT_INPUTS, 50.0, 340.0)
+    assert (u, du, p, h) == pytest.approx((st.umass(), st.cvmass(), st.p(), st.hmass()),
+                                          rel=1e-12)
+
+
+def test_dew_point_inverse_matches_np_interp() -> None:
+    """temperature_at_vapour_density (bisect on the vapour-density column) equals the
+    np.interp inverse it replaced, clamped at both ends, to 1e-12 K."""
+    tab = n2o.saturation_table()
+    for rho in (0.01, 1.0, 4.5, 57.3, 158.0, 300.0, 1e4):
+        ref = float(np.interp(rho, tab.columns[n2o.RHO_V], tab.temperature_k))
+        assert tab.temperature_at_vapour_density(rho) == pytest.approx(ref, abs=1e-12)

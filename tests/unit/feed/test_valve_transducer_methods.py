@@ -140,3 +140,32 @@ def test_bad_flow_method_parameters() -> None:
     with pytest.raises(ParameterError) as exc:
         fm.FlowMethodParams(throttle_time_s=(0.0,), throttle_fraction=(1.5,))
     assert exc.value.param == "throttle_fraction[0]"
+
+
+@pytest.mark.parametrize("dt", [1e-4, 0.005, 0.02, 0.1, 1.0])
+def test_transducer_zoh_matrix_exponential_is_scipy_expm(dt: float) -> None:
+    """The transducer's own matrix exponential (scaling and squaring of a Taylor series)
+    against scipy.linalg.expm on its ZOH matrix, 0.1 ms to 1 s: within 1e-12 of the norm."""
+    expm = pytest.importorskip("scipy.linalg").expm
+    w, z = 31.12, 1.7025
+    m = np.zeros((3, 3))
+    m[:2, :2] = np.array([[0.0, 1.0], [-w * w, -2.0 * z * w]]) * dt
+    m[:2, 2:] = np.array([[0.0], [w * w]]) * dt
+    ref = expm(m)
+    assert np.max(np.abs(pt._expm(m) - ref)) <= 1e-12 * np.max(np.abs(ref))
+
+
+def test_valve_time_to_reach_and_command_position() -> None:
+    """time_to_reach: opening 0 -> 1 in 0.15 s reaches 0.2 after 0.03 s; closing 1 -> 0 in
+    0.3 s reaches 0.5 after 0.15 s; a target beyond the command is never reached, one
+    behind the motion at once. command_position clamps and ignores NaN."""
+    from hybrid_sitl.models.valve import command_position, time_to_reach
+
+    assert time_to_reach(0.0, 1.0, 0.2, VALVE) == pytest.approx(0.03, rel=1e-12)
+    assert time_to_reach(1.0, 0.0, 0.5, VALVE) == pytest.approx(0.15, rel=1e-12)
+    assert time_to_reach(0.0, 0.4, 0.5, VALVE) == float("inf")
+    assert time_to_reach(0.6, 1.0, 0.5, VALVE) == 0.0
+    assert time_to_reach(0.5, 0.5, 0.7, VALVE) == float("inf")
+    assert slew(0.0, 1.0, 0.03, VALVE) == pytest.approx(0.2, rel=1e-12)
+    assert command_position(1.7, 0.3) == 1.0 and command_position(-2.0, 0.3) == 0.0
+    assert command_position(float("nan"), 0.3) == 0.3

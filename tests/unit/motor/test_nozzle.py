@@ -101,3 +101,21 @@ def test_vt_cf_with_ambient_pressure():
                        * (1 - (p2 / pc) ** ((k - 1) / k))) + (p2 - p3) / pc * eps
         assert nz.evaluate(p, pc, p3, k, 1800.0).thrust_coefficient == pytest.approx(cf,
                                                                                      rel=1e-9)
+
+
+def test_area_mach_newton_matches_a_bracketed_solve():
+    """The Newton solution of the area-Mach relation (warm-started from the last root)
+    against scipy's brentq on ln(A/A*) - ln(eps) over eps 1.01-300, k 1.1-1.67, both
+    branches: within 1e-12 relative."""
+    brentq = pytest.importorskip("scipy.optimize").brentq
+    import random
+    rng = random.Random(5)
+    for _ in range(400):
+        eps, k, sup = rng.uniform(1.01, 300.0), rng.uniform(1.1, 1.67), rng.random() < 0.5
+        got = nz.mach_from_area_ratio.__wrapped__(eps, k, sup)
+
+        def f(m, k=k, eps=eps):
+            return math.log(nz.area_ratio(m, k)) - math.log(eps)
+        ref = brentq(f, 1 + 1e-12, 200.0, xtol=1e-14, rtol=1e-15) if sup \
+            else brentq(f, 1e-12, 1 - 1e-12, xtol=1e-16, rtol=1e-15)
+        assert got == pytest.approx(ref, rel=1e-12)
