@@ -47,12 +47,14 @@
 #   (DESIGN.md sensor models, their default noise).
 /**:
   ros__parameters:
-    # Bus period 10 ms (graph speed). The FC accuracy targets hold at 10 ms; against 5 ms
-    # the Stanford apogee moves 0.5 %, but the feed-motor coupling (one step of lag each
-    # way) rings for ~0.5 s after ignition, which lifts the PEAK thrust and chamber
-    # pressure by ~8 % (2047 N / 39.0 bar against 1899 N / 36.4 bar at 5 ms): use the
-    # static-fire scenarios (5 ms) for motor peaks.
-    step_s: 0.01
+    # Bus period 20 ms (graph speed). The motor integrates the injector against its own
+    # chamber pressure (issue 10), so the propulsion does not ring on the bus: against a
+    # 1 ms bus the peak thrust moves +0.04 %, chamber pressure +0.04 %, impulse +0.08 %,
+    # liquid depletion +0.20 % (read at the bus step) and apogee +0.21 %
+    # (tests/validation/test_bus_step.py). Flight computer at 20 / 10 / 5 ms: APOGEE
+    # +0.09 / +0.07 / +0.06 s after the true apogee (target 1 s), estimate 0.0004 % off
+    # (target 2 %), main deployed 0.95 / 0.45 / 0.13 m below 457.2 m (target 40 m).
+    step_s: 0.02
     seed: 0
 
 sim_clock:

@@ -1,6 +1,7 @@
 # phoenix_1a_static_fire: UKZN Phoenix-1A's PV-1 flight motor on the test stand (no vehicle),
-# HRPC paper section 4, Table 2 (/work/shared/papers/hrpc_hybrid_motor_performance_2017.txt),
-# targets in /work/shared/VALIDATION.md. Hot-fire test (August 2013): peak thrust 3156.9 N
+# HRPC paper (Genevieve, Pitot de la Beaujardiere, Brooks, "A Computational Tool for
+# Predicting Hybrid Rocket Motor Performance", 2017) section 4, Table 2; targets in the
+# project's validation cases (VALIDATION.md). Hot-fire test (August 2013): peak thrust 3156.9 N
 # at 2.2 s with 36.8 bar chamber pressure, steady about 10 s until the liquid N2O ran out.
 #
 # Sources: "HRPC" = the paper's list of model inputs i)-x) (section 4); "Table 2" = PV-1

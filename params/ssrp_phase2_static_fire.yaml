@@ -1,6 +1,7 @@
 # ssrp_phase2_static_fire: the Stanford Sounding Rocket Programme phase-2 motor as HRPC
-# modelled it (HRPC paper section 3.3, Table 1 and assumptions 1-5,
-# /work/shared/papers/hrpc_hybrid_motor_performance_2017.txt), on a test stand (no vehicle).
+# modelled it (HRPC paper, Genevieve et al., "A Computational Tool for Predicting Hybrid
+# Rocket Motor Performance", 2017: section 3.3, Table 1 and assumptions 1-5), on a test
+# stand (no vehicle).
 # Targets (VALIDATION.md): peak thrust 4500-6500 N (reported: above 5000 N, HRPC higher
 # than Karabeyoglu's 5000 N); liquid phase ends 10-15 s (Karabeyoglu 11.2 s, HRPC 13.8 s).
 #

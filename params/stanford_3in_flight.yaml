@@ -58,12 +58,13 @@
 #   the main did not open (packing error); this scenario flies the nominal sequence.
 /**:
   ros__parameters:
-    # Bus period 10 ms (graph speed). The FC accuracy targets hold at 10 ms; against 5 ms
-    # the Stanford apogee moves 0.5 %, but the feed-motor coupling (one step of lag each
-    # way) rings for ~0.5 s after ignition, which lifts the PEAK thrust and chamber
-    # pressure by ~8 % (2047 N / 39.0 bar against 1899 N / 36.4 bar at 5 ms): use the
-    # static-fire scenarios (5 ms) for motor peaks.
-    step_s: 0.01
+    # Bus period 20 ms (graph speed), as params/phoenix_1a_flight.yaml: the motor
+    # integrates the injector against its own chamber pressure, so the bus does not
+    # enter the propulsion. Apogee 2930.9 / 2928.9 / 2926.5 m at 20 / 10 / 5 ms (0.15 %);
+    # flight computer APOGEE +0.09 / +0.07 / +0.06 s after the true apogee (target 1 s),
+    # estimate 0.003 % off (target 2 %), main deployed 0.46 / 0.23 / 0.10 m below 457.2 m
+    # (target 40 m).
+    step_s: 0.02
     seed: 0
 
 sim_clock:

@@ -1,7 +1,8 @@
 # sutton_booster_1d: the VT paper's Space-Shuttle-class LOX/HTPB hybrid booster (Sutton
-# Example 16.4), flown in 1-DOF from its inputs (/work/shared/papers/vt_1d_hybrid_flight_sim.txt,
-# Appendix A "main HRFS.m" and Table 2.1). The paper's numerical results are withheld in our
-# copy: tests/validation/test_sutton_booster.py reports ours.
+# Example 16.4), flown in 1-DOF from its inputs (VT paper: "One Dimensional Hybrid Rocket
+# Flight Simulation", AOE 4404 semester project, Virginia Tech, 2019; Appendix A "main
+# HRFS.m" and Table 2.1). The paper's numerical results are withheld in our copy:
+# tests/validation/test_sutton_booster.py reports ours.
 #
 # From the paper: launch altitude 1400 m (Spaceport America); constant oxidiser flow
 # 3096.55536595829 kg/s; LOX load 3.7159e5 kg (120.0 s of flow); structural mass 5100 kg;
@@ -16,13 +17,17 @@
 # Our choices where the paper is silent or our model differs (all stated in the report):
 # - Gravity: constant g0 = 9.807 m/s^2 (the paper passes g0 only to its atmosphere; the
 #   1-D dynamics function is not printed).
-# - Grain: our grain model needs a real layout for the seven ports: 1 central + 6 on a pitch
-#   circle of 2.54 m (ports tangent at burn-out radius R0 + db0 = 0.635 m) inside the
-#   smallest outer diameter that keeps the web db0 to the outside, 3.81 m. Its fuel mass
-#   (234.6 t, 70.2 t of it the sliver between the circular ports) replaces the paper's
-#   mf0 = rho N L pi ((db0 + R0)^2 - db0^2) = 200.0 t (that expression is not a port
-#   geometry; the burnable web, N L pi ((R0 + db0)^2 - R0^2) rho = 164.4 t, is the same in
-#   both). So our lift-off mass is 611.3 t against the paper's 576.7 t.
+# - Grain: the paper's model. Its seven circular ports (A_p = N pi R^2, A_b = 2 N pi R L,
+#   R = R0 + db0 - db) need a layout in our grain model: 1 central + 6 on a pitch circle of
+#   2.54 m (ports tangent at the burn-out radius R0 + db0 = 0.635 m) inside the smallest
+#   outer diameter that keeps the web db0 to the outside, 3.81 m; the burning area, port
+#   area and web are the paper's. The fuel mass is the paper's too: it flies a fuel-mass
+#   state that starts at its appendix's mf0 = rhof Nt L pi ((db0 + R0)^2 - db0^2)
+#   = 200 161.6 kg (grain.initial_fuel_mass_kg below) and falls by rhof A_b r_dot. That
+#   expression is not the mass of a port geometry (the burnable web, rhof Nt L pi ((R0 +
+#   db0)^2 - R0^2) = 164.6 t, is the same in both); the 3.81 m grain would hold 234.6 t
+#   (params/sutton_booster_1d_geometric.yaml flies that). Lift-off mass 576.9 t, as the
+#   paper's m0 = me + mo0 + mf0.
 # - The oxidiser is fed by the feed node's "constant_mass_flow" method; its tank is an N2O
 #   tank model holding the LOX load (only the mass bookkeeping matters in 1-DOF). It is
 #   filled cold (190 K: liquid 1215 kg/m^3, close to LOX's 1141, vapour 4 kg/m^3) so that
@@ -122,6 +127,7 @@ motor:
       port_count: 7
       port_ring_diameter_m: 2.54
       central_port: true
+      initial_fuel_mass_kg: 200161.61124911084   # VT Appendix A mf0 (header)
     nozzle:
       throat_diameter_m: 1.4483335921464462
       expansion_ratio: 7.72

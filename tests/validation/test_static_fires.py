@@ -5,35 +5,42 @@ run the full ignition sequence on a test stand (igniter at 2.0 s, main valve 0.3
 valve closed by the flight computer when the chamber pressure falls below 10 % of its
 peak), once with each tank model. Times are measured from the valve-opening event (the
 papers' time zero). Paper value / ours (ideal tank, real tank) / difference / tolerance,
-5 ms bus, seed 0:
+5 ms bus, seed 0. The motor integrates the injector against its own chamber pressure
+(issue 10); the figures do not depend on the bus step (tests/validation/test_bus_step.py).
 
 PV-1 (HRPC section 4, hot-fire test). Injector sized as designed (Cd 0.8, 6.5 bar feed
 loss, 1.556 kg/s into 36.8 bar: HRPC's "designed/calculated" values) and run as tested
 (Cd 0.6, 10 bar: HRPC's inputs v and vi); see the scenario header. It delivers about
 1.25 kg/s at full tank.
-- peak thrust 3156.9 N / 2973 N, 2972 N / -5.8 %, -5.8 % / +/-10 %: pass.
-- peak chamber pressure 36.8 bar / 29.9 bar, 29.9 bar / -18.7 % / +/-15 %: FAIL (xfail,
+- peak thrust 3156.9 N / 2955 N, 2954 N / -6.4 %, -6.4 % / +/-10 %: pass (at the start of
+  the burn, 0.17 s after valve opening, where the tank pressure is highest).
+- peak chamber pressure 36.8 bar / 29.8 bar, 29.8 bar / -19.1 % / +/-15 %: FAIL (xfail,
   strict). The test's own figures disagree with our nozzle: F / (Pc A_t) = 3156.9 N /
   (36.8 bar x 6.975e-4 m2) = 1.23, our CEA CF (eps 5.99, lambda 0.985, 1 atm) is 1.42-1.47,
   so thrust and chamber pressure can be met together only if Pc lands in 31.3-33.6 bar.
   Sized to reproduce 36.8 bar instead (Cd 0.6 / 10 bar, 1.556 kg/s, 18.2 bar drop, the feed
-  engineer's scratch, 8.0 mm instead of our 6.6 mm orifice), both tanks give 36.6 bar
-  steady (41.7 bar ignition peak) and 3750 N steady (4356 N peak, +38 %), depletion at
-  11.3 s (real) / 12.8 s (ideal): pressure and liquid phase right, thrust 19 % high.
-  HRPC's own model also under-predicted the chamber pressure (VALIDATION.md).
+  engineer's scratch, 8.0 mm instead of our 6.6 mm orifice), the tanks give a 36.7 bar
+  peak and 3757 N (+19 %) at the start of the burn, 34.7 bar and 3522 N 2.2 s after valve
+  opening (real tank), depletion at 11.3 s (real) / 12.8 s (ideal): pressure and liquid
+  phase right, thrust 12-19 % high. HRPC's own model also under-predicted the chamber
+  pressure (VALIDATION.md).
 - liquid depletion ~10 s / 15.5 s, 13.7 s / +5.5 s, +3.7 s / 9-14 s: the real-fluid tank
   passes, the ideal-gas tank fails (xfail, strict): its Perry-property ullage holds 2.2 kg
   less vapour (1.77 vs 3.95 kg), so 2.2 kg more liquid at the same flow, HRPC's "prolonged
   liquid-phase" limitation of the ideal-gas blowdown. The real tank is the closer one.
 
 SSRP phase 2 (HRPC section 3.3; injector fully given, load assumed 20 kg at 293.15 K):
-- peak thrust > 5000 N (Karabeyoglu 5000 N) / 5725 N, 5667 N / +14.5 %, +13.3 % /
-  4500-6500 N: pass (the peak is the ignition transient; about 4800 N 0.1 s later).
+- peak thrust > 5000 N (Karabeyoglu 5000 N) / 4774 N, 4693 N / -4.5 %, -6.1 % /
+  4500-6500 N: pass. Below the paper's "above 5000 N": the 5725 / 5667 N we had before were
+  the feed-motor coupling ringing after ignition (flow and chamber pressure one bus step
+  late each way); the peak is now the start of the burn.
 - liquid depletion 11.2 s (Karabeyoglu) / 12.4 s, 12.6 s / +1.2 s, +1.4 s / 10-15 s: pass
   (HRPC 13.8 s).
 
 Conservation on every coupled run: N2O + helium loaded = in the tank + expelled, at every
-/feed/state message, to 1e-6 relative (max error measured: 1.1e-14 relative).
+/feed/state message, to 1e-6 relative (max error measured: 1e-14 relative), and the tank
+has expelled at step k + 1 exactly what the motor reported drawing at step k, to 1e-9 of
+the load (measured below 1e-15).
 """
 
 from __future__ import annotations
@@ -134,24 +141,24 @@ def test_registry_scenarios_load_and_validate() -> None:
 @pytest.mark.slow
 @pytest.mark.parametrize("mode", MODES)
 def test_pv1_peak_thrust(mode: str) -> None:
-    """PV-1 peak thrust 3156.9 N within 10 % (ours 2973 N both tank models, -5.8 %)."""
+    """PV-1 peak thrust 3156.9 N within 10 % (ours 2955 N ideal, 2954 N real, -6.4 %)."""
     assert _m(PV1, mode)["peak_thrust_n"] == pytest.approx(3156.9, rel=0.10)
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="as-designed injector run as tested gives 29.9 bar "
-                   "(-18.7 %); the test's CF 1.23 vs our 1.42 (see module docstring)")
+@pytest.mark.xfail(strict=True, reason="as-designed injector run as tested gives 29.8 bar "
+                   "(-19.1 %); the test's CF 1.23 vs our 1.42 (see module docstring)")
 @pytest.mark.parametrize("mode", MODES)
 def test_pv1_peak_chamber_pressure(mode: str) -> None:
-    """PV-1 peak chamber pressure 36.8 bar within 15 % (ours 29.9 bar: known failure)."""
+    """PV-1 peak chamber pressure 36.8 bar within 15 % (ours 29.8 bar: known failure)."""
     assert _m(PV1, mode)["peak_chamber_pressure_pa"] == pytest.approx(36.8e5, rel=0.15)
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("mode", MODES)
 def test_pv1_under_predicts_chamber_pressure_like_hrpc(mode: str) -> None:
-    """What we claim instead: below the test (as HRPC was), by less than 25 % (ours -18.7 %),
-    with the thrust coefficient at the peak 1.40-1.50, not the test's 1.23."""
+    """What we claim instead: below the test (as HRPC was), by less than 25 % (ours -19.1 %),
+    with the thrust coefficient at the peak 1.40-1.50 (ours 1.42), not the test's 1.23."""
     m = _m(PV1, mode)
     assert 0.75 * 36.8e5 < m["peak_chamber_pressure_pa"] < 36.8e5
     cf = m["peak_thrust_n"] / (m["peak_chamber_pressure_pa"] * math.pi / 4 * 0.0298 ** 2)
@@ -181,7 +188,7 @@ def test_pv1_real_tank_is_closer_to_the_test() -> None:
 @pytest.mark.slow
 @pytest.mark.parametrize("mode", MODES)
 def test_ssrp_peak_thrust(mode: str) -> None:
-    """SSRP peak thrust 4500-6500 N (reported > 5000 N; ours 5725 N ideal, 5667 N real)."""
+    """SSRP peak thrust 4500-6500 N (reported > 5000 N; ours 4774 N ideal, 4693 N real)."""
     assert 4500.0 <= _m(SSRP, mode)["peak_thrust_n"] <= 6500.0
 
 
@@ -198,14 +205,20 @@ def test_ssrp_liquid_depletion(mode: str) -> None:
 @pytest.mark.parametrize("mode", MODES)
 def test_mass_conservation_on_the_coupled_run(case: str, mode: str) -> None:
     """N2O + helium loaded = liquid + vapour + helium in the tank + expelled, at every
-    /feed/state, to 1e-6 relative; the run burns through its liquid (phase changes) and
+    /feed/state, to 1e-6 relative; the tank has expelled at step k + 1 what the motor drew
+    by step k, to 1e-9 of the load; the run burns through its liquid (phase changes) and
     expels most of the load (> 80 %)."""
     res = _batch(case, mode)
     feed = [r.msg for r in res.records if r.topic == topics.FEED_STATE]
+    motor = [r.msg for r in res.records if r.topic == topics.MOTOR_STATE]
     loaded = feed[0]["n2o_loaded_kg"] + feed[0]["helium_loaded_kg"]
     worst = max(abs(m["liquid_mass_kg"] + m["vapour_mass_kg"] + m["helium_mass_kg"]
                     + m["n2o_expelled_kg"] + m["helium_expelled_kg"] - loaded) for m in feed)
     assert worst <= 1e-6 * loaded
+    drawn = max(abs(f["n2o_expelled_kg"] - m["oxidiser_drawn_kg"])
+                + abs(f["helium_expelled_kg"] - m["helium_drawn_kg"])
+                for f, m in zip(feed[1:], motor[:-1], strict=True))
+    assert drawn <= 1e-9 * loaded
     assert feed[-1]["phase"] != 1
     assert res.summary["oxidiser_expelled_kg"] > 0.8 * feed[0]["n2o_loaded_kg"]
     assert res.summary["end_reason"] == "event STATIC_FIRE_COMPLETE"

@@ -1,29 +1,35 @@
 """The VT paper's Sutton-class LOX/HTPB booster in 1-DOF (params/sutton_booster_1d.yaml).
 
 The paper's numerical results are withheld in our copy, so this test checks what its text
-states and what must hold by construction, and reports our figures (run with ``-s``).
-Times below are from the valve opening (our t = 0 is the countdown's; the valve opens at
-3.3 s), heights above the pad unless marked ASL. Measured on this machine:
+states and what must hold by construction, and reports our figures (run with ``-s``), for
+the paper's case and for a variant with the fuel mass of our port geometry
+(params/sutton_booster_1d_geometric.yaml). Times below are from the valve opening (our t =
+0 is the countdown's; the valve opens at 3.3 s), heights above the pad unless marked ASL.
+Measured on this machine (paper's case / geometric variant):
 
-  max q                 54.34 kPa at 38.39 s after valve opening, 9.43 km above the pad
-                        (10.83 km ASL: just below the 11 km gradient/isothermal boundary,
-                        where the paper says its max q lies, Figure 4.11)
-  burnout (5 % thrust)  120.28 s after valve opening, 173.1 km above the pad, 4849 m/s
-  apogee                1373 km above the pad at 614.9 s after valve opening
+  lift-off mass         576.9 t (the paper's m0 = me + mo0 + mf0, mf0 = 200.2 t) / 611.3 t
+  max q                 59.55 kPa at 36.45 s, 9.39 km above the pad / 54.33 kPa at 38.38 s,
+                        9.43 km (10.8 km ASL: just below the 11 km gradient/isothermal
+                        boundary, where the paper says its max q lies, Figure 4.11)
+  burnout (5 % thrust)  120.30 s, 206.1 km, 6452 m/s / 120.30 s, 173.2 km, 4849 m/s
+  apogee                2331 km at 778.6 s / 1373 km at 614.9 s
   peak thrust           13.14 MN (Sutton Example 16.4: 3.1 Mlbf = 13.79 MN in vacuum)
 
-Checks (paper statement or construction -> tolerance):
+Before the fuel mass was the paper's (issue 11) the scenario flew the geometric grain: the
+variant's figures are the old case's (54.34 kPa at 38.39 s, 9.43 km; burnout 120.28 s,
+173.1 km, 4849 m/s; apogee 1373 km at 614.9 s), so the paper's mf0 moves max q +9.6 %
+(1.9 s earlier), the burnout speed +33 % and the apogee +70 %.
+
+Checks (paper statement or construction -> tolerance), both files:
 - all 371 590 kg of oxidiser leave at 3096.56 kg/s: expelled >= 99.5 % of the load;
 - the burn lasts 120 s (paper section 2.2 "total burn time of 120 seconds"): +-1.5 s;
 - peak thrust within 10 % of Sutton's 3.1 million lbf vacuum thrust;
 - max q altitude within 1.5 km of the 11 km (geopotential) layer boundary (paper 4.2);
 - the ascent's largest acceleration comes at burnout (paper 4.2): within 1 s of it;
 - mass: the vehicle's mass is dry + what feed and motor hold (1e-12); lift-off mass -
-  expelled oxidiser - burned fuel = final mass to 2e-6 of the load (measured +0.655 kg,
-  1.8e-6: the feed's own bookkeeping, not the vehicle's).
-The run takes ~100 s (more on a loaded machine): slow.
-The paper's lift-off mass (576.7 t) differs from ours (611.3 t): see the scenario file's
-header (grain layout); its apogee and burnout speed therefore cannot be matched exactly.
+  expelled oxidiser - burned fuel = final mass to 2e-6 of the load (measured -0.008 kg:
+  the feed removes exactly what the motor drew).
+Each run takes ~100-150 s (more on a loaded machine): slow.
 """
 
 from __future__ import annotations
@@ -40,15 +46,17 @@ from hybrid_sitl.summary.vehicle import summarize
 from hybrid_sitl.timebase import ns_to_s
 
 pytestmark = pytest.mark.slow
-SCENARIO = Path(__file__).resolve().parents[2] / "params" / "sutton_booster_1d.yaml"
+PARAMS = Path(__file__).resolve().parents[2] / "params"
+SCENARIOS = {"sutton_booster_1d": 800.0, "sutton_booster_1d_geometric": 640.0}   # t_end
 LOX_KG = 3.7159e5
 SUTTON_VACUUM_THRUST_N = 3.1e6 * 4.4482216152605
 R0_M = 6.356766e6
 
 
-@pytest.fixture(scope="module")
-def run():
-    res = run_batch(load_yaml(SCENARIO), t_end_s=640.0)
+@pytest.fixture(scope="module", params=list(SCENARIOS))
+def run(request):
+    res = run_batch(load_yaml(PARAMS / f"{request.param}.yaml"),
+                    t_end_s=SCENARIOS[request.param])
     return res.records, summarize(res.records)
 
 

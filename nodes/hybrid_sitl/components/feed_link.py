@@ -7,7 +7,7 @@ The oxidiser feed and the motor split their coupling where the physics is slow (
   the outflow, a prescribed flow, the valve's stroke times) next to the tank state already
   on /feed/state (tank and upstream pressure, temperature, liquid density, vapour pressure,
   ullage density, valve position and command);
-- the motor rebuilds it (:func:`read_outlet`), integrates ``models/injector`` against its
+- the motor rebuilds it (:class:`OutletReader`), integrates ``models/injector`` against its
   own chamber pressure inside its substeps and publishes the cumulative N2O and helium it
   drew (``oxidiser_drawn_kg``, ``helium_drawn_kg``) with ``feed_coupled`` true;
 - the feed removes exactly that (:func:`read_draw`).
@@ -19,6 +19,7 @@ components cannot disagree on them.
 from __future__ import annotations
 
 import math
+import operator
 from collections.abc import Mapping
 from typing import Any
 
@@ -26,7 +27,7 @@ from hybrid_sitl.models.feed_system import Drawn
 from hybrid_sitl.models.injector import INJECTOR_MODELS, FlowLaw, Upstream
 from hybrid_sitl.models.valve import ValveParams
 
-__all__ = ["FeedOutlet", "outlet_fields", "read_draw", "read_outlet"]
+__all__ = ["FeedOutlet", "OutletReader", "outlet_fields", "read_draw"]
 
 _LAWS = {int(law): law for law in FlowLaw}
 
@@ -56,30 +57,51 @@ def outlet_fields(u: Upstream, valve: ValveParams) -> dict[str, Any]:
             "valve_closing_time_s": float(valve.closing_time_s)}
 
 
-def read_outlet(msg: Mapping[str, Any], valve_cache: dict[tuple[float, float], ValveParams]
-                ) -> FeedOutlet:
-    """The outlet of a /feed/state message (missing fields: the message type's defaults,
-    i.e. no flow). ``valve_cache`` keeps one ValveParams per pair of stroke times."""
-    g = msg.get
-    law = _LAWS.get(int(g("flow_law", 0)), FlowLaw.NONE)
-    model_code = int(g("injector_model", 0))
-    model = INJECTOR_MODELS[model_code] if 0 <= model_code < len(INJECTOR_MODELS) else "spi"
-    u = Upstream(law, model, float(g("injector_cda_m2", 0.0)),
-                 float(g("tank_pressure_pa", 0.0)),
-                 float(g("injector_upstream_pressure_pa", 0.0)),
-                 float(g("tank_temperature_k", 293.15)),
-                 float(g("liquid_density_kg_m3", 0.0)), float(g("vapour_pressure_pa", 0.0)),
-                 float(g("ullage_density_kg_m3", 0.0)), float(g("ullage_gamma", 1.4)),
-                 float(g("prescribed_mass_flow_kg_s", 0.0)),
-                 float(g("outlet_n2o_mass_fraction", 1.0)))
-    strokes = (float(g("valve_opening_time_s", 0.0)), float(g("valve_closing_time_s", 0.0)))
-    valve = valve_cache.get(strokes)
-    if valve is None:
-        valve = valve_cache[strokes] = ValveParams(*strokes)
-    in_tank = float(g("liquid_mass_kg", 0.0)) + float(g("vapour_mass_kg", 0.0))
-    total = float(g("n2o_expelled_kg", 0.0)) + in_tank if "liquid_mass_kg" in msg else math.inf
-    return FeedOutlet(u, float(g("valve_position", 0.0)), float(g("valve_command", 0.0)),
-                      valve, total)
+_OUTLET_FIELDS = ("flow_law", "injector_model", "injector_cda_m2", "tank_pressure_pa",
+                  "injector_upstream_pressure_pa", "tank_temperature_k",
+                  "liquid_density_kg_m3", "vapour_pressure_pa", "ullage_density_kg_m3",
+                  "ullage_gamma", "prescribed_mass_flow_kg_s", "outlet_n2o_mass_fraction",
+                  "valve_opening_time_s", "valve_closing_time_s", "valve_position",
+                  "valve_command", "liquid_mass_kg", "vapour_mass_kg", "n2o_expelled_kg")
+_DEFAULTS = {"tank_temperature_k": 293.15, "ullage_gamma": 1.4,
+             "outlet_n2o_mass_fraction": 1.0}
+_GET_OUTLET = operator.itemgetter(*_OUTLET_FIELDS)
+
+
+class OutletReader:
+    """Reads the outlet of /feed/state messages; a message with the same values as the last
+    one gives the same :class:`FeedOutlet` (a quiet feed publishes the same tank state)."""
+
+    def __init__(self) -> None:
+        self.valves: dict[tuple[float, float], ValveParams] = {}
+        self.last: tuple[tuple[Any, ...], FeedOutlet] | None = None
+
+    def __call__(self, msg: Mapping[str, Any]) -> FeedOutlet:
+        """The outlet of ``msg`` (missing fields: the message type's defaults, i.e. no flow;
+        without the tank masses no cap on the draw)."""
+        try:
+            values = _GET_OUTLET(msg)           # a whole FeedState: every field is there
+        except KeyError:
+            g = msg.get
+            values = tuple(g(f, _DEFAULTS.get(f, 0)) for f in _OUTLET_FIELDS)
+        last = self.last
+        if last is not None and last[0] == values:
+            return last[1]
+        out = self._read(values, "liquid_mass_kg" in msg)
+        self.last = (values, out)
+        return out
+
+    def _read(self, v: tuple[Any, ...], has_tank: bool) -> FeedOutlet:
+        law = _LAWS.get(int(v[0]), FlowLaw.NONE)
+        code = int(v[1])
+        model = INJECTOR_MODELS[code] if 0 <= code < len(INJECTOR_MODELS) else "spi"
+        u = Upstream(law, model, *(float(x) for x in v[2:12]))
+        strokes = (float(v[12]), float(v[13]))
+        valve = self.valves.get(strokes)
+        if valve is None:
+            valve = self.valves[strokes] = ValveParams(*strokes)
+        total = float(v[18]) + float(v[16]) + float(v[17]) if has_tank else math.inf
+        return FeedOutlet(u, float(v[14]), float(v[15]), valve, total)
 
 
 def read_draw(msg: Mapping[str, Any]) -> Drawn | None:

@@ -46,13 +46,13 @@ integrated and the cold flow through it is drawn in closed form.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, ClassVar, Literal
 
 from hybrid_sitl import topics
 from hybrid_sitl.components.base import Component, Inputs, Outputs, component_rng, header
-from hybrid_sitl.components.feed_link import read_outlet
+from hybrid_sitl.components.feed_link import OutletReader
 from hybrid_sitl.models import acs_thruster as acs
 from hybrid_sitl.models import chamber as chamber_model
 from hybrid_sitl.models import grain as grain_model
@@ -210,7 +210,7 @@ class Motor(Component):
         self._valve_pos = 0.0           # the motor's copy of the feed's valve
         self._valve_cmd = 0.0
         self._valve = valve_model.ValveParams(0.0, 0.0, 0.0)
-        self._valves: dict[tuple[float, float], valve_model.ValveParams] = {}
+        self._read_outlet = OutletReader()
         self._n2o_total_kg = math.inf   # N2O the feed has had to give (cap on the draw)
         self._drawn_n2o = 0.0           # drawn through the injector since t = 0
         self._drawn_he = 0.0
@@ -247,7 +247,7 @@ class Motor(Component):
             self._ambient_pa = float(env[-1]["ambient_pressure_pa"])
         feed = inputs.get(topics.FEED_STATE)
         if feed:
-            out = read_outlet(feed[-1], self._valves)
+            out = self._read_outlet(feed[-1])
             self._upstream, self._valve = out.upstream, out.valve
             self._valve_pos, self._valve_cmd = out.valve_position, out.valve_command
             self._n2o_total_kg = out.n2o_total_kg
@@ -355,8 +355,11 @@ class Motor(Component):
         """The unlit, emptied chamber at the current ambient pressure."""
         pa = self._ambient_pa
         if self._last is None:                  # never lit: no gas, no nozzle state
-            if self._chamber.pressure_pa != pa:
-                self._chamber = replace(self._chamber, pressure_pa=pa)
+            st = self._chamber
+            if st.pressure_pa != pa:
+                self._chamber = chamber_model.ChamberState(pa, st.port_radius_m,
+                                                           st.oxidiser_gas_kg, st.fuel_gas_kg,
+                                                           st.gamma, st.gamma_rate_1_s)
             return
         if self._chamber.pressure_pa != pa or self._last.nozzle.exit_pressure_pa != pa:
             frozen = self._props if self._props is not None else self._table_props()

@@ -64,6 +64,7 @@ __all__ = ["InjectorSizing", "OxidiserFeed", "OxidiserFeedParams", "feed_params"
            "feed_state_msg"]
 
 AMBIENT_PA = 101325.0
+_TANK_FRAME = topics.topic(topics.TANK_PRESSURE).frame_id
 
 
 @dataclass(frozen=True, slots=True)
@@ -129,8 +130,24 @@ def feed_params(p: OxidiserFeedParams) -> fs.FeedParams:
 
 
 def feed_state_msg(t_ns: int, r: fs.FeedReport, s: fs.FeedState, p: fs.FeedParams,
-                   valve_command: float, tank_length_m: float) -> dict[str, Any]:
-    """A hybrid_msgs/FeedState dict from a feed report (fields in .msg order)."""
+                   valve_command: float, tank_length_m: float,
+                   template: dict[str, Any] | None = None) -> dict[str, Any]:
+    """A hybrid_msgs/FeedState dict from a feed report (fields in .msg order).
+
+    ``template``: the message of a step with the same tank properties and outlet (the
+    same objects): only the fields that change without them are set.
+    """
+    if template is not None:
+        msg = template.copy()
+        msg.update(header=header(t_ns), phase=int(r.phase),
+                   oxidiser_mass_flow_kg_s=float(r.n2o_mass_flow_kg_s),
+                   helium_mass_flow_kg_s=float(r.helium_mass_flow_kg_s),
+                   injector_pressure_drop_pa=float(r.injector_upstream_pressure_pa
+                                                   - r.chamber_pressure_pa),
+                   chamber_pressure_pa=float(r.chamber_pressure_pa),
+                   valve_position=float(r.valve_position), valve_command=float(valve_command),
+                   burn_time_s=float(s.burn_time_s))
+        return msg
     tp = r.tank
     link = outlet_fields(r.outlet, p.valve)
     return {
@@ -199,6 +216,7 @@ class OxidiserFeed(Component):
         self.sensor = pt.initial_state(r0.tank.pressure_pa)
         self.sensor_t_s = 0.0
         self.next_sample = 0          # index of the next sample (time = index / rate)
+        self._template: tuple[object, object, dict[str, Any]] | None = None
 
     def _apply_inputs(self, inputs: Inputs) -> None:
         motor = latest(inputs, topics.MOTOR_STATE)
@@ -216,15 +234,15 @@ class OxidiserFeed(Component):
         sp = self.params.tank_pressure_sensor
         out = []
         t_s = ns_to_s(t_ns)
+        rate_mhz = round(sp.rate_hz * 1000)
         while True:
-            t_sample_ns = (self.next_sample * NS_PER_S * 1000) // round(sp.rate_hz * 1000)
+            t_sample_ns = (self.next_sample * NS_PER_S * 1000) // rate_mhz
             if t_sample_ns > t_ns:
                 break
             ts = ns_to_s(t_sample_ns)
             self.sensor = pt.advance(self.sensor, true_pressure_pa, ts - self.sensor_t_s, sp)
             self.sensor_t_s = ts
-            out.append({"header": header(t_sample_ns, topics.topic(topics.TANK_PRESSURE)
-                                         .frame_id),
+            out.append({"header": header(t_sample_ns, _TANK_FRAME),
                         "fluid_pressure": float(pt.reading(self.sensor, sp, self.rng)),
                         "variance": sp.noise_std_pa ** 2})
             self.next_sample += 1
@@ -242,7 +260,11 @@ class OxidiserFeed(Component):
         else:
             rep = fs.report(self.state, self.model, self.chamber_pressure_pa, props=self.props)
         self.t_ns = t_ns
+        last = self._template
+        same = last is not None and last[0] is rep.tank and last[1] is rep.outlet
         msg = feed_state_msg(t_ns, rep, self.state, self.model, self.valve_command,
-                             self.params.tank_length_m)
+                             self.params.tank_length_m, last[2] if same and last else None)
+        if not same:
+            self._template = (rep.tank, rep.outlet, msg)
         return {topics.FEED_STATE: [msg],
                 topics.TANK_PRESSURE: self._samples(t_ns, rep.tank.pressure_pa)}

@@ -37,7 +37,7 @@ follows a changing ambient without being integrated.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from typing import Protocol
 
 from hybrid_sitl.models import grain as grain_model
@@ -264,8 +264,9 @@ def at_ambient(state: ChamberState, ambient_pressure_pa: float,
                frozen_props: ThermoProps) -> tuple[ChamberState, ChamberOutputs]:
     """An unlit chamber emptied to the ambient pressure, following it: the state at the new
     ambient and what :func:`substep` reports for it (no nozzle flow, exit at ambient)."""
-    st = state if state.pressure_pa == ambient_pressure_pa else replace(
-        state, pressure_pa=ambient_pressure_pa, gamma_rate_1_s=0.0)
+    st = state if state.pressure_pa == ambient_pressure_pa else ChamberState(
+        ambient_pressure_pa, state.port_radius_m, state.oxidiser_gas_kg, state.fuel_gas_kg,
+        state.gamma, 0.0)
     noz = nozzle_model.NozzleResult(nozzle_model.REGIME_NO_FLOW, 0.0, 0.0, 0.0,
                                     ambient_pressure_pa, 0.0)
     return st, ChamberOutputs(0.0, 0.0, noz, frozen_props, chamber_of_ratio(st, math.inf))

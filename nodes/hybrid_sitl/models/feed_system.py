@@ -67,6 +67,7 @@ __all__ = ["Drawn", "FeedParams", "FeedReport", "FeedState", "PropertyMemo",
 
 Mode = Literal["ideal", "real"]
 REGULATED = ("constant_tank_pressure", "polynomial_tank_pressure")
+PRESCRIBED = ("constant_mass_flow", "throttled_mass_flow")
 REGULATED_EMPTY = 1e-12   # a regulated tank with less liquid than this fraction of the load
 DRAWN_TOLERANCE = 1e-12   # a coupled draw below this fraction of the load waits a step
 
@@ -182,6 +183,18 @@ class PropertyMemo:
         self.p = p
         self.timed = p.method in REGULATED
         self.last: tuple[object, float, TankProperties] | None = None
+        self.last_outlet: tuple[TankProperties, float, Upstream] | None = None
+
+    def outlet(self, pr: TankProperties, burn_time_s: float) -> Upstream:
+        """:func:`outlet`, the same object while neither the tank nor (for a prescribed
+        schedule) the burn time changed."""
+        t = burn_time_s if self.p.method in PRESCRIBED else 0.0
+        last = self.last_outlet
+        if last is not None and last[0] is pr and last[1] == t:
+            return last[2]
+        up = outlet(pr, self.p, burn_time_s)
+        self.last_outlet = (pr, t, up)
+        return up
 
     def __call__(self, s: TankState, burn_time_s: float) -> TankProperties:
         last = self.last
@@ -202,7 +215,7 @@ def outlet(pr: TankProperties, p: FeedParams, burn_time_s: float) -> Upstream:
     of the method and phase, the full-open Cd A and the upstream state."""
     inj = p.injector
     if pr.phase is Phase.LIQUID:
-        if p.method in ("constant_mass_flow", "throttled_mass_flow"):
+        if p.method in PRESCRIBED:
             law = FlowLaw.PRESCRIBED
             rate = prescribed_mass_flow(p.method, p.flow, burn_time_s)
         else:
@@ -229,6 +242,13 @@ def _substep(p: FeedParams, props: PropertyMemo, s: TankState, t_burn: float, h:
     t_mid = t_burn + 0.5 * h   # schedules are held over a substep (steps at boundaries)
 
     def rate(t: float, x: TankState) -> object:
+        if drawn is not None and not isinstance(x, RegulatedTankState):
+            # A coupled draw: the rates need no report (nor, ideal-gas, even the solve).
+            if isinstance(x, tank_ideal.IdealTankState):
+                return tank_ideal.derivative(t, x, drawn, p.tank)
+            last = props.last
+            return tank_real.derivative(t, x, drawn, p.tank,
+                                        last[2] if last is not None and last[0] is x else None)
         pr = props(x, t)
         out = drawn if drawn is not None else _own_outflow(p, pr, pc_pa, valve, t_mid)
         if isinstance(x, RegulatedTankState):
@@ -303,7 +323,8 @@ def report(s: FeedState, p: FeedParams, chamber_pressure_pa: float, dt_s: float 
            expelled_before: tuple[float, float] | None = None,
            props: PropertyMemo | None = None) -> FeedReport:
     """The reported feed state; flows are averages since ``expelled_before`` over ``dt_s``."""
-    pr = (props or PropertyMemo(p))(s.tank, s.burn_time_s)
+    memo = props or PropertyMemo(p)
+    pr = memo(s.tank, s.burn_time_s)
     phase = pr.phase
     p1 = pr.pressure_pa - p.injector.feed_loss_pa
     if phase is Phase.VAPOUR and (p1 <= chamber_pressure_pa or pr.vapour_mass_kg <= 0.0):
@@ -313,7 +334,7 @@ def report(s: FeedState, p: FeedParams, chamber_pressure_pa: float, dt_s: float 
         n2o_rate = (pr.n2o_expelled_kg - expelled_before[0]) / dt_s
         he_rate = (pr.helium_expelled_kg - expelled_before[1]) / dt_s
     return FeedReport(pr, phase, n2o_rate, he_rate, s.valve_position, p1, chamber_pressure_pa,
-                      outlet(pr, p, s.burn_time_s))
+                      memo.outlet(pr, s.burn_time_s))
 
 
 def with_valve(s: FeedState, position: float) -> FeedState:

@@ -17,7 +17,11 @@ neighbour; when it is consumed the grain is burnt through and fuel flow ends (th
 webs and corners are the sliver, left unburned).
 
 Fuel mass: rho_f L (pi R_o^2 - N pi R_p^2), so fuel burned equals the port-volume change times
-the density exactly.
+the density exactly. ``initial_fuel_mass_kg`` > 0 replaces the geometry's initial mass (the
+ports, burning area and web stay geometric) and the fuel left is that mass minus the fuel
+burned, rho_f N pi L (R_p^2 - R_p0^2): the VT paper tracks its fuel as a mass state that
+starts at its own mf0 = rho_f N L pi ((db0 + R0)^2 - db0^2) (Appendix A, "main HRFS.m"),
+which is not the mass of its port geometry.
 """
 
 from __future__ import annotations
@@ -56,6 +60,7 @@ class GrainParams:
     port_count: int = 1
     port_ring_diameter_m: float = 0.0
     central_port: bool = False
+    initial_fuel_mass_kg: float = 0.0    # 0: the geometry's (see the module docstring)
 
     def __post_init__(self) -> None:
         require_positive("length_m", self.length_m)
@@ -92,6 +97,13 @@ class GrainParams:
             raise ParameterError("port_diameter_m", self.port_diameter_m,
                                  "ports overlap: port diameter must be smaller than the "
                                  "spacing between port centres")
+        require_non_negative("initial_fuel_mass_kg", self.initial_fuel_mass_kg)
+        if self.initial_fuel_mass_kg > 0.0:
+            web_kg = _burned_kg(self, burnout_port_radius_m(self))
+            require(self.initial_fuel_mass_kg >= web_kg, "initial_fuel_mass_kg",
+                    self.initial_fuel_mass_kg,
+                    f"must be at least the fuel burned before burn-through ({web_kg:.6g} kg)"
+                    " or 0 (the geometry's mass)")
 
     @property
     def ring_port_count(self) -> int:
@@ -123,8 +135,17 @@ def burnout_port_radius_m(p: GrainParams) -> float:
     return _limits_m(p)
 
 
+def _burned_kg(p: GrainParams, port_radius_m: float) -> float:
+    """Fuel burned [kg] opening the ports from their initial radius to ``port_radius_m``."""
+    r0 = 0.5 * p.port_diameter_m
+    return p.density_kg_m3 * p.length_m * math.pi * p.port_count * (port_radius_m ** 2 - r0 * r0)
+
+
 def fuel_mass_kg(p: GrainParams, port_radius_m: float) -> float:
-    """Fuel left [kg] with ports of radius ``port_radius_m`` (sliver included)."""
+    """Fuel left [kg] with ports of radius ``port_radius_m`` (sliver included; or
+    ``initial_fuel_mass_kg`` minus the fuel burned when that is given)."""
+    if p.initial_fuel_mass_kg > 0.0:
+        return p.initial_fuel_mass_kg - _burned_kg(p, port_radius_m)
     ro = 0.5 * p.outer_diameter_m
     return p.density_kg_m3 * p.length_m * math.pi * (ro * ro - p.port_count * port_radius_m ** 2)
 

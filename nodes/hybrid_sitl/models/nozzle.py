@@ -34,6 +34,7 @@ from hybrid_sitl.models.thermochem import vandenkerckhove
 __all__ = ["NozzleParams", "NozzleResult", "REGIME_NO_FLOW", "REGIME_SUBSONIC",
            "REGIME_SHOCK_IN_NOZZLE", "REGIME_SUPERSONIC", "area_ratio", "pressure_ratio",
            "mach_from_pressure_ratio", "mach_from_area_ratio", "critical_pressure_ratios",
+           "critical_table",
            "ideal_momentum_cf", "evaluate"]
 
 REGIME_NO_FLOW = 0
@@ -141,12 +142,51 @@ def mach_from_area_ratio(eps: float, gamma: float, supersonic: bool) -> float:
 @lru_cache(maxsize=4096)
 def critical_pressure_ratios(eps: float, gamma: float) -> tuple[float, float, float]:
     """(r1, r2, r3) = pa/pc at the first, second and third critical points."""
-    m_sub = mach_from_area_ratio(eps, gamma, False)
-    m_sup = mach_from_area_ratio(eps, gamma, True)
+    r1, r2, r3, _ = _critical(eps, gamma)
+    return r1, r2, r3
+
+
+def _critical(eps: float, gamma: float) -> tuple[float, float, float, float]:
+    """(r1, r2, r3, supersonic exit Mach) solved at (eps, gamma)."""
+    m_sub = mach_from_area_ratio.__wrapped__(eps, gamma, False)
+    m_sup = mach_from_area_ratio.__wrapped__(eps, gamma, True)
     r1 = pressure_ratio(m_sub, gamma)
     r3 = pressure_ratio(m_sup, gamma)
     r2 = r3 * (1.0 + 2.0 * gamma / (gamma + 1.0) * (m_sup * m_sup - 1.0))
-    return r1, r2, r3
+    return r1, r2, r3, m_sup
+
+
+GAMMA_GRID = (1.05, 1.70, 2.5e-4)   # the interpolated range of k and its step
+
+
+class _CriticalTable:
+    """:func:`_critical` of one area ratio on a fine k grid, linearly interpolated: the
+    chamber's k changes every evaluation, so a cache on k would always miss. Interpolation
+    error below 1e-8 relative (tests/unit/motor/test_nozzle.py); outside the grid the
+    relations are solved."""
+
+    def __init__(self, eps: float) -> None:
+        lo, hi, dk = GAMMA_GRID
+        n = round((hi - lo) / dk) + 1
+        self.rows = [_critical(eps, lo + i * dk) for i in range(n)]
+        self.eps = eps
+
+    def at(self, gamma: float) -> tuple[float, float, float, float]:
+        lo, _, dk = GAMMA_GRID
+        x = (gamma - lo) / dk
+        i = int(x)
+        if x < 0.0 or i >= len(self.rows) - 1:
+            return _critical(self.eps, gamma)
+        f = x - i
+        a, b = self.rows[i], self.rows[i + 1]
+        return (a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1]), a[2] + f * (b[2] - a[2]),
+                a[3] + f * (b[3] - a[3]))
+
+
+@lru_cache(maxsize=16)
+def critical_table(eps: float) -> _CriticalTable:
+    """The interpolated critical ratios of area ratio ``eps`` (built on first use, ~15 ms)."""
+    return _CriticalTable(eps)
 
 
 def ideal_momentum_cf(gamma: float, pe_over_pc: float) -> float:
@@ -172,7 +212,7 @@ def evaluate(params: NozzleParams, chamber_pressure_pa: float, ambient_pressure_
         return NozzleResult(REGIME_NO_FLOW, 0.0, 0.0, 0.0, pa, 0.0)
     choked_flow = pc * at / c_star_m_s
     rt0 = (c_star_m_s * vandenkerckhove(k)) ** 2          # R T0 consistent with c*
-    r1, r2, r3 = critical_pressure_ratios(eps, round(k, 6))
+    r1, r2, r3, m_sup = critical_table(eps).at(k)
     ratio = pa / pc
     if ratio >= r1:                                        # subsonic throughout
         m_e = mach_from_pressure_ratio(ratio, k)
@@ -194,5 +234,4 @@ def evaluate(params: NozzleParams, chamber_pressure_pa: float, ambient_pressure_
     pe_ratio = exit_pressure_ratio if use_cea else r3
     cf_mom = cf_optimum if use_cea else ideal_momentum_cf(k, pe_ratio)
     cf = lam * cf_mom + (pe_ratio - ratio) * eps          # HRPC eq. 23
-    m_e = mach_from_area_ratio(eps, round(k, 6), True)
-    return NozzleResult(REGIME_SUPERSONIC, choked_flow, cf * pc * at, cf, pe_ratio * pc, m_e)
+    return NozzleResult(REGIME_SUPERSONIC, choked_flow, cf * pc * at, cf, pe_ratio * pc, m_sup)

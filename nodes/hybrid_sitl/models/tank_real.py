@@ -31,7 +31,7 @@ steps every 0.1 s of the SSRP vapour phase.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 from hybrid_sitl.models.errors import ParameterError
 from hybrid_sitl.models.n2o_properties import (
@@ -192,11 +192,16 @@ def initial_state(p: TankParams) -> RealTankState:
 
 
 def _solve_two_phase(m: float, m_he: float, u: float, p: TankParams, t_hi: float,
-                     hint: float) -> float:
+                     hint: float) -> tuple[float, tuple[float, float, list[float]] | None]:
+    """T of a two-phase state, and the :func:`_two_phase` split at that T when the secant
+    ended on it (None otherwise)."""
     tab = saturation_table()
+    last: list[tuple[float, tuple[float, float, list[float]]]] = []
 
     def f(t: float) -> float:
-        return _two_phase(m, m_he, t, p)[1] - u
+        split = _two_phase(m, m_he, t, p)
+        last[:] = [(t, split)]
+        return split[1] - u
 
     # Secant from the hint (the table is piecewise linear: exact within a cell).
     t0 = min(max(hint, tab.t_min_k), t_hi)
@@ -211,23 +216,25 @@ def _solve_two_phase(m: float, m_he: float, u: float, p: TankParams, t_hi: float
         t0, f0, t1 = t1, f1, t2
         f1 = f(t1)
         if abs(t1 - t0) < 1e-9:
-            return t1
+            return t1, last[0][1]
     lo = tab.t_min_k
     if f(lo) > 0.0:
-        return lo
+        return lo, None
     if f(t_hi) < 0.0:
-        return t_hi
-    return bracketed_root(f, lo, t_hi, xtol=1e-10)
+        return t_hi, None
+    return bracketed_root(f, lo, t_hi, xtol=1e-10), None
 
 
-def _solve(s: RealTankState, p: TankParams) -> tuple[float, bool]:
-    """(T, two-phase?) of a state."""
+def _solve(s: RealTankState, p: TankParams
+           ) -> tuple[float, bool, tuple[float, float, list[float]] | None]:
+    """(T, two-phase?, the two-phase split at T if the solve has it) of a state."""
     tab = saturation_table()
     m, m_he, u = max(s.n2o_kg, 1e-12), max(s.helium_kg, 0.0), s.energy_j
     rho_avg = m / p.volume_m3
     t_dew = tab.temperature_at_vapour_density(rho_avg)
     if u <= _two_phase(m, m_he, t_dew, p)[1]:
-        return _solve_two_phase(m, m_he, u, p, t_dew, s.temperature_hint_k), True
+        t, split = _solve_two_phase(m, m_he, u, p, t_dew, s.temperature_hint_k)
+        return t, True, split
     t = max(s.temperature_hint_k, t_dew)
     for _ in range(30):
         uu, du, *_ = _superheated(m, m_he, t, p)
@@ -235,71 +242,96 @@ def _solve(s: RealTankState, p: TankParams) -> tuple[float, bool]:
         t -= step
         if abs(step) < 1e-9:
             break
-    return t, False
+    return t, False, None
+
+
+_ENTHALPY_COLS = (H_L, H_V)
+
+
+class _Split:
+    """The phase split of a solved state: what both :func:`properties` and the lighter
+    :func:`_outflow` (the RK stages of a coupled draw) need."""
+
+    __slots__ = ("t", "two_phase", "m", "m_he", "m_l", "m_v", "v_l", "v_g", "p_sat", "rho_l",
+                 "u_l", "p_n2o", "h_vapour", "p_he", "liquid_out")
+
+    def __init__(self, s: RealTankState, p: TankParams) -> None:
+        t, two_phase, split = _solve(s, p)
+        m, m_he = max(s.n2o_kg, 0.0), max(s.helium_kg, 0.0)
+        if two_phase:
+            m_v, _, row = split if split is not None else _two_phase(m, m_he, t, p)
+            p_sat, rho_l, u_l = row[0], row[1], row[3]
+            m_v = min(max(m_v, 0.0), m)
+            m_l = m - m_v
+            v_l = m_l / rho_l
+            v_g = p.volume_m3 - v_l
+            p_n2o, h_vapour = p_sat, 0.0
+        else:
+            p_sat, rho_l, u_l = saturation_table().values(t, _PROPS_COLS)
+            m_v, m_l, v_l, v_g = m, 0.0, 0.0, p.volume_m3
+            _, _, p_n2o, h_vapour = _superheated(m, m_he, t, p)
+        self.t, self.two_phase, self.m, self.m_he = t, two_phase, m, m_he
+        self.m_l, self.m_v, self.v_l, self.v_g = m_l, m_v, v_l, v_g
+        self.p_sat, self.rho_l, self.u_l = p_sat, rho_l, u_l
+        self.p_n2o, self.h_vapour = p_n2o, h_vapour
+        self.p_he = m_he / MW_HE * RU_J_MOL_K * t / v_g
+        self.liquid_out = m_l > 0.0 and not s.liquid_depleted
+
+    def outflow_enthalpy(self) -> float:
+        """h of the N2O leaving: the liquid with h_l + (P_T - P_sat) / rho_l = u_l + P_T /
+        rho_l; after the liquid has run out the mist and vapour as the equilibrium mixture;
+        superheated vapour its own."""
+        if self.liquid_out:
+            return self.u_l + (self.p_n2o + self.p_he) / self.rho_l
+        if self.two_phase:
+            h_l, h_v = saturation_table().values(self.t, _ENTHALPY_COLS)
+            return (self.m_l * h_l + self.m_v * h_v) / self.m if self.m > 0.0 else 0.0
+        return self.h_vapour
 
 
 _PROPS_COLS = (P, RHO_L, U_L)
-_ENTHALPY_COLS = (H_L, H_V)
 
 
 def properties(s: RealTankState, p: TankParams) -> TankProperties:
     """Temperature, pressure, split and the rest of the reported state."""
-    t, two_phase = _solve(s, p)
-    m, m_he = max(s.n2o_kg, 0.0), max(s.helium_kg, 0.0)
-    n_he = m_he / MW_HE
-    p_sat, rho_l, u_l = saturation_table().values(t, _PROPS_COLS)
-    if two_phase:
-        m_v, _, _ = _two_phase(m, m_he, t, p)
-        m_v = min(max(m_v, 0.0), m)
-        m_l = m - m_v
-        v_l = m_l / rho_l
-        v_g = p.volume_m3 - v_l
-        p_n2o = p_sat
-        h_vapour = 0.0
-    else:
-        m_v, m_l, v_l, v_g = m, 0.0, 0.0, p.volume_m3
-        _, _, p_n2o, h_vapour = _superheated(m, m_he, t, p)
+    x = _Split(s, p)
+    t, m, m_he, m_v = x.t, x.m, x.m_he, x.m_v
     # Orifice exponent of the ullage gas: ideal-gas heat capacities (Perry), mass-weighted.
     cp_v = perry_vapour_cp_j_mol_k(t) / MW
     cv_v = cp_v - RU_J_MOL_K / MW
-    p_he = n_he * RU_J_MOL_K * t / v_g
     cp_gas = m_v * cp_v + m_he * CP_HE
     cv_gas = m_v * cv_v + m_he * CV_HE
     gamma = cp_gas / cv_gas if cv_gas > 0.0 else 1.3
-    liquid_out = m_l > 0.0 and not s.liquid_depleted
-    w = m / (m + m_he) if not liquid_out and m + m_he > 0.0 else 1.0
-    if liquid_out:
-        h_out = u_l + (p_n2o + p_he) / rho_l     # h_l + (P_T - P_sat) / rho_l
-    elif two_phase:          # mist and vapour leave as the equilibrium mixture
-        h_l, h_v = saturation_table().values(t, _ENTHALPY_COLS)
-        h_out = (m_l * h_l + m_v * h_v) / m if m > 0.0 else 0.0
-    else:
-        h_out = h_vapour
+    w = m / (m + m_he) if not x.liquid_out and m + m_he > 0.0 else 1.0
     return TankProperties(
-        pressure_pa=p_n2o + p_he, temperature_k=t,
-        phase=Phase.LIQUID if liquid_out else Phase.VAPOUR,
-        liquid_mass_kg=m_l, vapour_mass_kg=m_v, helium_mass_kg=m_he,
-        liquid_density_kg_m3=rho_l, gas_density_kg_m3=(m_v + m_he) / v_g,
+        pressure_pa=x.p_n2o + x.p_he, temperature_k=t,
+        phase=Phase.LIQUID if x.liquid_out else Phase.VAPOUR,
+        liquid_mass_kg=x.m_l, vapour_mass_kg=m_v, helium_mass_kg=m_he,
+        liquid_density_kg_m3=x.rho_l, gas_density_kg_m3=(m_v + m_he) / x.v_g,
         gas_gamma=gamma,
-        vapour_pressure_pa=p_sat, helium_partial_pressure_pa=p_he, liquid_volume_m3=v_l,
+        vapour_pressure_pa=x.p_sat, helium_partial_pressure_pa=x.p_he,
+        liquid_volume_m3=x.v_l,
         n2o_expelled_kg=s.n2o_out_kg, helium_expelled_kg=s.helium_out_kg,
-        outlet_n2o_mass_fraction=w, n2o_outflow_enthalpy_j_kg=h_out)
+        outlet_n2o_mass_fraction=w, n2o_outflow_enthalpy_j_kg=x.outflow_enthalpy())
 
 
 def derivative(t_s: float, s: RealTankState, inputs: TankOutflow, p: TankParams,
                props: TankProperties | None = None) -> RealTankRate:
     """Rates for the N2O and helium outflows of ``inputs`` (eqs 1 and 9, real fluid).
 
-    ``props`` (the :func:`properties` of ``s``) may be passed to skip the temperature solve.
-    The liquid leaves with h_l + (P_T - P_sat) / rho_l = u_l + P_T / rho_l, vapour N2O with
-    its superheated enthalpy (``n2o_outflow_enthalpy_j_kg``), helium with cp T.
+    The N2O leaves with ``n2o_outflow_enthalpy_j_kg`` (:class:`TankProperties`), helium with
+    cp T. ``props`` (the :func:`properties` of ``s``) may be passed to skip the temperature
+    solve; without it only the solve and the split are done, not the whole report.
     """
     n2o, he = inputs.n2o_kg_s, inputs.helium_kg_s
     if n2o == 0.0 and he == 0.0:
         return RealTankRate(0.0, 0.0, 0.0, 0.0, 0.0)
-    pr = props if props is not None else properties(s, p)
-    energy = n2o * pr.n2o_outflow_enthalpy_j_kg + he * CP_HE * pr.temperature_k
-    return RealTankRate(-n2o, -he, -energy, n2o, he)
+    if props is not None:
+        h, t = props.n2o_outflow_enthalpy_j_kg, props.temperature_k
+    else:
+        x = _Split(s, p)
+        h, t = x.outflow_enthalpy(), x.t
+    return RealTankRate(-n2o, -he, -(n2o * h + he * CP_HE * t), n2o, he)
 
 
 def with_hint(s: RealTankState, t_k: float, liquid_left: bool = True) -> RealTankState:
@@ -307,5 +339,8 @@ def with_hint(s: RealTankState, t_k: float, liquid_left: bool = True) -> RealTan
     ``liquid_depleted`` once a step ends with no liquid left (``liquid_left`` False)."""
     depleted = s.liquid_depleted or not liquid_left
     if not math.isfinite(t_k):
-        return replace(s, liquid_depleted=depleted) if depleted != s.liquid_depleted else s
-    return replace(s, temperature_hint_k=t_k, liquid_depleted=depleted)
+        t_k = s.temperature_hint_k
+        if depleted == s.liquid_depleted:
+            return s
+    return RealTankState(s.n2o_kg, s.helium_kg, s.energy_j, s.n2o_out_kg, s.helium_out_kg, t_k,
+                         depleted)

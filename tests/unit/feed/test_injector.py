@@ -114,3 +114,43 @@ def test_bad_injector_parameters(bad: dict, param: str) -> None:
     with pytest.raises(ParameterError) as exc:
         inj.InjectorParams(**bad)
     assert exc.value.param == param
+
+
+@pytest.mark.parametrize("law,model", [(inj.FlowLaw.LIQUID, "spi"), (inj.FlowLaw.LIQUID, "hem"),
+                                       (inj.FlowLaw.LIQUID, "dyer"), (inj.FlowLaw.GAS, "spi")])
+def test_upstream_flow_and_its_slope(law, model) -> None:
+    """upstream_mass_flow (the one injector code of the feed and the motor): the flow equals
+    liquid_mass_flow / gas_mass_flow for the same upstream (1e-12), scales with the valve
+    opening, and its dmdot/dPc agrees with a central difference within 1e-3 of the flow's
+    own scale m / (P_1 - Pc) (HEM is choked here: its slope is zero up to the 48-point
+    search of the critical pressure)."""
+    t = 290.0
+    sat = saturation_table().at(t)
+    p_t = sat.pressure_pa + 5e5
+    up = inj.Upstream(law, model, SSRP.discharge_coefficient * SSRP.area_m2, p_t,
+                      p_t - SSRP.feed_loss_pa, t, sat.liquid_density_kg_m3, sat.pressure_pa,
+                      120.0, 1.25)
+    p = inj.InjectorParams(model, 15, 0.002, 0.8, 8e5)
+    for pc in (15e5, 30e5):
+        m, slope = inj.upstream_mass_flow(up, pc, 1.0)
+        ref = (inj.liquid_mass_flow(p, p_t, t, sat.liquid_density_kg_m3, sat.pressure_pa, pc)
+               if law is inj.FlowLaw.LIQUID else inj.gas_mass_flow(p, p_t, 120.0, 1.25, pc))
+        assert m == pytest.approx(ref, rel=1e-12) and m > 0.0
+        assert inj.upstream_mass_flow(up, pc, 0.4)[0] == pytest.approx(0.4 * m, rel=1e-12)
+        d = 1e3
+        fd = (inj.upstream_mass_flow(up, pc + d, 1.0)[0]
+              - inj.upstream_mass_flow(up, pc - d, 1.0)[0]) / (2 * d)
+        scale = m / (up.upstream_pressure_pa - pc)
+        assert abs(slope - fd) <= 1e-3 * scale
+        assert slope <= 1e-3 * scale
+
+
+def test_upstream_laws_without_flow() -> None:
+    """NONE and a closed valve pass nothing; no backflow when Pc >= P_1; PRESCRIBED is the
+    prescribed flow times the opening, independent of Pc (slope 0)."""
+    up = inj.Upstream(inj.FlowLaw.LIQUID, "spi", 3e-5, 50e5, 42e5, 290.0, 780.0, 50e5)
+    assert inj.upstream_mass_flow(up, 45e5, 1.0) == (0.0, 0.0)
+    assert inj.upstream_mass_flow(up, 20e5, 0.0) == (0.0, 0.0)
+    assert inj.upstream_mass_flow(inj.NO_FLOW, 1e5, 1.0) == (0.0, 0.0)
+    pres = inj.Upstream(inj.FlowLaw.PRESCRIBED, prescribed_mass_flow_kg_s=3.0)
+    assert inj.upstream_mass_flow(pres, 60e5, 0.5) == (1.5, 0.0)

@@ -87,3 +87,32 @@ def test_four_ports_that_fit_are_accepted():
                          "port_diameter_m": 0.03})
     # limits: outer 0.078 - 0.04 = 0.038; neighbours 0.04 sin(pi/4) = 0.02828 -> web 0.01328
     assert g.initial_web_m(p) == pytest.approx(0.04 * math.sin(math.pi / 4) - 0.015, rel=1e-12)
+
+
+def test_initial_fuel_mass_is_the_vt_papers_mf0():
+    """initial_fuel_mass_kg: the VT grain (7 ports, L 30.24 m, R0 0.3636 m, db0 0.2714 m,
+    913.4 kg/m^3) with the paper's mf0 = rho N L pi ((db0 + R0)^2 - db0^2) = 200161.6 kg
+    (Appendix A) starts at mf0 and loses exactly the fuel burned, rho N pi L (R^2 - R0^2),
+    so at burn-through 200161.6 - 164633.4 kg is left; the geometric grain's 234.6 t is the
+    default. A mass below the burnable web is refused, naming the parameter."""
+    rho, n, length, r0, db0 = 913.436110336788, 7, 30.2371738789983, 0.363557686863076, \
+        0.271442313136924
+    mf0 = rho * n * length * math.pi * ((db0 + r0) ** 2 - db0 ** 2)
+    kw = dict(length_m=length, outer_diameter_m=3.81, port_diameter_m=2 * r0,
+              density_kg_m3=rho, regression_a=3.045015375e-05, regression_n=0.680825577,
+              port_count=7, port_ring_diameter_m=2.54, central_port=True)
+    paper = g.GrainParams(**kw, initial_fuel_mass_kg=mf0)
+    geometric = g.GrainParams(**kw)
+    assert mf0 == pytest.approx(200161.6, abs=0.1)
+    assert g.fuel_mass_kg(paper, r0) == pytest.approx(mf0, rel=1e-15)
+    web = rho * n * length * math.pi * ((r0 + db0) ** 2 - r0 ** 2)
+    r_end = g.burnout_port_radius_m(paper)
+    assert r_end == pytest.approx(r0 + db0, rel=1e-12)
+    assert g.fuel_mass_kg(paper, r_end) == pytest.approx(mf0 - web, rel=1e-12)
+    assert g.fuel_mass_kg(geometric, r0) == pytest.approx(234.6e3, rel=1e-3)
+    dm_paper = g.fuel_mass_kg(paper, 0.4) - g.fuel_mass_kg(paper, 0.5)
+    dm_geom = g.fuel_mass_kg(geometric, 0.4) - g.fuel_mass_kg(geometric, 0.5)
+    assert dm_paper == pytest.approx(dm_geom, rel=1e-12)
+    with pytest.raises(ParameterError) as exc:
+        g.GrainParams(**kw, initial_fuel_mass_kg=0.9 * web)
+    assert exc.value.param == "initial_fuel_mass_kg"

@@ -119,3 +119,19 @@ def test_area_mach_newton_matches_a_bracketed_solve():
         ref = brentq(f, 1 + 1e-12, 200.0, xtol=1e-14, rtol=1e-15) if sup \
             else brentq(f, 1e-12, 1 - 1e-12, xtol=1e-16, rtol=1e-15)
         assert got == pytest.approx(ref, rel=1e-12)
+
+
+def test_interpolated_critical_ratios_match_the_solved_ones():
+    """critical_table(eps).at(k) (linear on a 2.5e-4 grid in k) against the relations
+    solved at k, eps 5.99, 2000 values of k in 1.06-1.69: r1, r2, r3 and the exit Mach
+    within 1e-7 relative; outside the grid (k 1.8) the relations are solved exactly."""
+    import random
+    rng = random.Random(2)
+    tab = nz.critical_table(5.99)
+    for _ in range(2000):
+        k = rng.uniform(1.06, 1.69)
+        got, ref = tab.at(k), nz._critical(5.99, k)
+        assert got == pytest.approx(ref, rel=1e-7)
+    assert tab.at(1.8) == pytest.approx(nz._critical(5.99, 1.8), rel=1e-13)
+    assert nz.critical_pressure_ratios(5.99, 1.2) == pytest.approx(nz._critical(5.99, 1.2)[:3],
+                                                                   rel=1e-13)
