@@ -10,6 +10,9 @@ PV-1 load (20.8 kg N2O, 22 g He to 65 bar, 0.043 m3), valve open.
 3. The ``OxidiserFeed`` component, 20 ms bus, coupled: drawing (liquid) and quiescent
    (nothing drawn: valve closed or tank spent), messages and the tank transducer included.
 
+Each figure is the best of five runs of consecutive steps, in process (CPU) time: on a
+shared machine that is the figure that does not depend on what else runs.
+
 Run: ``PYTHONPATH=nodes python bench/feed_step.py``
 """
 
@@ -40,22 +43,31 @@ def _params(mode: str, model: str, substep: float = STEP_S) -> fs.FeedParams:
                          valve=ValveParams(0.0, 0.0, 1.0), max_substep_s=substep)
 
 
+REPEATS = 5
+
+
 def _time_steps(s: fs.FeedState, p: fs.FeedParams, n: int, pc: float) -> tuple[float,
                                                                                  fs.FeedState]:
-    t0 = time.perf_counter()
-    for _ in range(n):
-        s, _ = fs.step(s, p, STEP_S, pc, 1.0)
-    return (time.perf_counter() - t0) / n * 1e6, s
+    best = float("inf")
+    for _ in range(REPEATS):
+        t0 = time.process_time()
+        for _ in range(n // REPEATS):
+            s, _ = fs.step(s, p, STEP_S, pc, 1.0)
+        best = min(best, (time.process_time() - t0) / (n // REPEATS) * 1e6)
+    return best, s
 
 
 def _time_drawn(s: fs.FeedState, p: fs.FeedParams, n: int, rate_kg_s: float,
                 memo: fs.PropertyMemo) -> tuple[float, fs.FeedState]:
     drawn = fs.report(s, p, 1e5, props=memo).tank.n2o_expelled_kg
-    t0 = time.perf_counter()
-    for _ in range(n):
-        drawn += rate_kg_s * BUS_S
-        s, _ = fs.step(s, p, BUS_S, 1e5, 1.0, fs.Drawn(drawn), memo)
-    return (time.perf_counter() - t0) / n * 1e6, s
+    best = float("inf")
+    for _ in range(REPEATS):
+        t0 = time.process_time()
+        for _ in range(n // REPEATS):
+            drawn += rate_kg_s * BUS_S
+            s, _ = fs.step(s, p, BUS_S, 1e5, 1.0, fs.Drawn(drawn), memo)
+        best = min(best, (time.process_time() - t0) / (n // REPEATS) * 1e6)
+    return best, s
 
 
 def bench_alone() -> None:
@@ -68,7 +80,7 @@ def bench_alone() -> None:
             liquid_us, s = _time_steps(s, p, 200, 36e5)
             while fs.report(s, p, 1e5).phase is Phase.LIQUID:   # drain fast into 1 bar
                 s, _ = fs.step(s, p, 0.05, 1e5, 1.0)
-            _time_steps(s, p, 2, 1e5)    # warm-up
+            _time_steps(s, p, REPEATS, 1e5)    # warm-up
             vapour_us, s = _time_steps(s, p, 100, 1e5)
             print(f"  {mode:6s} {model:8s} {liquid_us:9.1f} {vapour_us:9.1f}")
 
@@ -93,21 +105,24 @@ def bench_component() -> None:
                     "temperature_k": 298.0, "wall_mass_kg": 12.0},
            "injector": {"model": "spi", "orifice_count": 1, "orifice_diameter_m": 0.0066,
                         "discharge_coefficient": 0.6, "feed_loss_pa": 1e6},
-           "valve": {"opening_time_s": 0.15, "closing_time_s": 0.15},
+           "valve": {"opening_time_s": 0.15, "closing_time_s": 0.15, "initial_position": 1.0},
            "tank_pressure_sensor": {"rate_hz": 100.0, "noise_std_pa": 5000.0}}
     step_ns = round(BUS_S * 1e9)
     print(f"OxidiserFeed component, {BUS_S * 1e3:g} ms bus, real tank, us per step")
     for label, rate in (("drawing 1.25 kg/s", 1.25), ("quiescent", 0.0)):
         feed = OxidiserFeed(build(OxidiserFeed.Params, cfg))
         feed.step(0, {})
-        drawn, n = 0.0, 250
-        t0 = time.perf_counter()
-        for k in range(1, n + 1):
-            drawn += rate * BUS_S
-            motor = {"feed_coupled": True, "oxidiser_drawn_kg": drawn, "helium_drawn_kg": 0.0,
-                     "chamber_pressure_pa": 30e5}
-            feed.step(k * step_ns, {topics.MOTOR_STATE: [motor]})
-        print(f"  {label:20s}{(time.perf_counter() - t0) / n * 1e6:9.1f}")
+        drawn, k, n, best = 0.0, 0, 50, float("inf")
+        for _ in range(REPEATS):
+            t0 = time.process_time()
+            for _ in range(n):
+                k += 1
+                drawn += rate * BUS_S
+                motor = {"feed_coupled": True, "oxidiser_drawn_kg": drawn,
+                         "helium_drawn_kg": 0.0, "chamber_pressure_pa": 30e5}
+                feed.step(k * step_ns, {topics.MOTOR_STATE: [motor]})
+            best = min(best, (time.process_time() - t0) / n * 1e6)
+        print(f"  {label:20s}{best:9.1f}")
 
 
 def main() -> None:

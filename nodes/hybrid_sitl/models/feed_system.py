@@ -310,9 +310,11 @@ def step(s: FeedState, p: FeedParams, dt_s: float, chamber_pressure_pa: float,
         new_pos = slew(pos, valve_command, h, p.valve)
         if not started and (new_pos > 0.0 or pos > 0.0):
             started = True
+        # A coupled draw leaves the tank whatever the valve says now (the motor drew it
+        # through the valve a step ago); the feed's own flow needs the valve open.
+        if (started or out is not None) and not still:
+            tank = _substep(p, props, tank, t_burn, h, chamber_pressure_pa, valve, out)
         if started:
-            if not still:
-                tank = _substep(p, props, tank, t_burn, h, chamber_pressure_pa, valve, out)
             t_burn += h
         pos = new_pos
     new_state = FeedState(tank, pos, t_burn, started)

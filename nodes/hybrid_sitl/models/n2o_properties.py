@@ -163,6 +163,7 @@ class SaturationTable:
         self.temperature_k = self.t_min_k + self.dt_k * np.arange(n)
         self.columns = self.rows.T.copy()  # column-major copies for vectorised np.interp
         self._py = [list(map(float, c)) for c in self.columns]   # fast scalar look-ups
+        self._last_cell = n - 2
 
     @classmethod
     def from_coolprop(cls, t_min_k: float = N2O_TRIPLE_T_K + 0.01,
@@ -194,14 +195,11 @@ class SaturationTable:
     def values(self, t_k: float, cols: tuple[int, ...]) -> list[float]:
         """Selected columns (indices ``P``, ``RHO_L``, ...) at ``t_k`` as Python floats."""
         x = (t_k - self.t_min_k) / self.dt_k
-        i = min(max(int(x), 0), len(self.rows) - 2)
+        i = min(max(int(x), 0), self._last_cell)
         f = min(max(x - i, 0.0), 1.0)
-        out = []
-        for c in cols:
-            col = self._py[c]
-            a = col[i]
-            out.append(a + f * (col[i + 1] - a))
-        return out
+        j = i + 1
+        py = self._py
+        return [py[c][i] + f * (py[c][j] - py[c][i]) for c in cols]
 
     def at(self, t_k: float) -> SatProps:
         """Saturation properties at ``t_k`` as a :class:`SatProps`."""

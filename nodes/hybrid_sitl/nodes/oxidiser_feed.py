@@ -1,12 +1,17 @@
 """oxidiser_feed: N2O tank, main valve and injector (``components/oxidiser_feed.py``).
 
 Subscribes:
-- ``/motor/state`` (hybrid_msgs/MotorState, per step): ``chamber_pressure_pa`` [Pa], the
-  back-pressure the injector flows against (sea level until a motor reports).
+- ``/motor/state`` (hybrid_msgs/MotorState, per step): with ``feed_coupled``,
+  ``oxidiser_drawn_kg`` / ``helium_drawn_kg`` [kg], what the motor drew through the
+  injector (the feed removes exactly that); otherwise ``chamber_pressure_pa`` [Pa], the
+  back-pressure of the feed's own injector (sea level until a motor reports).
 - ``/fc/valve_cmd`` (hybrid_msgs/ValveCommand, sporadic): ``position`` [1] set-point.
 Publishes:
 - ``/feed/state`` (hybrid_msgs/FeedState, every step): tank pressure [Pa] and temperature
-  [K], N2O liquid/vapour and helium masses [kg], oxidiser mass flow [kg/s], phase, valve.
+  [K], N2O liquid/vapour and helium masses [kg], oxidiser mass flow [kg/s], phase, valve,
+  and the outlet the motor integrates (flow law, injector model and Cd A [m^2], ullage
+  density [kg/m^3] and gamma [1], N2O share [1], prescribed flow [kg/s], valve stroke
+  times [s]).
 - ``/sensors/tank_pressure`` (sensor_msgs/FluidPressure [Pa], at the transducer rate).
 Parameters (section ``oxidiser_feed``; full list with ranges in
 ``components.oxidiser_feed.OxidiserFeedParams``): ``mode`` ("ideal" | "real"), ``method``

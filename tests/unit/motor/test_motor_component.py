@@ -329,3 +329,69 @@ def test_chamber_pressure_sensor_is_the_transducer_model(mode, n2o_table, tmp_pa
         got += [s["fluid_pressure"] for s in out.get(topics.CHAMBER_PRESSURE, [])]
     assert len(got) == len(expected) > 200
     assert got == expected
+
+
+# --- the coupled feed and motor (components/feed_link.py) ------------------------------------
+def _coupled(n2o_table, method: str, steps: int, step_s: float = 0.01):
+    """An OxidiserFeed and a Motor stepped in lockstep (each sees the other's step k-1
+    outputs), valve commanded open at step 1 and the igniter fired at step 0."""
+    from hybrid_sitl.components.oxidiser_feed import OxidiserFeed
+    feed_cfg = {"step_s": step_s, "mode": "ideal", "method": method, "max_substep_s": step_s,
+                "tank": {"volume_m3": 0.004, "n2o_mass_kg": 2.0, "helium_mass_kg": 0.0,
+                         "temperature_k": 288.0, "wall_mass_kg": 0.5},
+                "injector": {"model": "spi", "orifice_count": 1, "orifice_diameter_m": 0.005,
+                             "discharge_coefficient": 0.6, "feed_loss_pa": 5e5},
+                "valve": {"opening_time_s": 0.1, "closing_time_s": 0.1},
+                "flow": {"tank_pressure_pa": 45e5}}
+    feed = OxidiserFeed(build(OxidiserFeed.Params, feed_cfg))
+    motor = _motor(n2o_table, step_s=step_s)
+    ns = round(step_s * 1e9)
+    f_out, m_out = feed.step(0, {}), motor.step(0, {})
+    feeds, motors = [f_out[topics.FEED_STATE][0]], [m_out[topics.MOTOR_STATE][0]]
+    for k in range(1, steps):
+        cmd = [{"header": {"stamp": (k - 1) * ns, "frame_id": ""}, "position": 1.0}] \
+            if k == 1 else []
+        fire = [{"header": {"stamp": 0, "frame_id": ""}, "fire": True}] if k == 1 else []
+        f_in = {topics.MOTOR_STATE: m_out[topics.MOTOR_STATE], topics.VALVE_CMD: cmd}
+        m_in = {topics.FEED_STATE: f_out[topics.FEED_STATE], topics.VALVE_CMD: cmd,
+                topics.IGNITER_CMD: fire}
+        f_out, m_out = feed.step(k * ns, f_in), motor.step(k * ns, m_in)
+        feeds.append(f_out[topics.FEED_STATE][0])
+        motors.append(m_out[topics.MOTOR_STATE][0])
+    return feeds, motors, motor
+
+
+@pytest.mark.parametrize("method", ["tank", "constant_tank_pressure"])
+def test_coupled_feed_removes_exactly_what_the_motor_drew(n2o_table, method):
+    """Blow-down tank and regulated (45 bar) tank, 2 kg: the motor lights, burns the load
+    and the feed's expelled N2O at step k + 1 is the motor's drawn total at step k (1e-12
+    of the load); the regulated tank runs dry (EMPTY) with exactly its load drawn (the
+    motor never draws more N2O than the feed holds) and the flame goes out."""
+    feeds, motors, _ = _coupled(n2o_table, method, 400)
+    assert any(m["burning"] for m in motors) and motors[-1]["feed_coupled"]
+    worst = max(abs(f["n2o_expelled_kg"] - m["oxidiser_drawn_kg"])
+                for f, m in zip(feeds[1:], motors[:-1], strict=True))
+    assert worst <= 1e-12 * 2.0
+    assert motors[-1]["oxidiser_drawn_kg"] > 1.5
+    if method == "constant_tank_pressure":
+        assert feeds[-1]["phase"] == 3 and feeds[-1]["flow_law"] == 0
+        assert motors[-1]["oxidiser_drawn_kg"] == pytest.approx(2.0, rel=1e-12)
+        assert feeds[-1]["n2o_expelled_kg"] == pytest.approx(2.0, rel=1e-12)
+        assert not motors[-1]["burning"]
+
+
+def test_motor_valve_copy_follows_the_feeds_valve(n2o_table):
+    """The command stamped t = 0 moves the feed's valve over the first step (0.1 of its
+    0.1 s stroke at 10 ms) and the motor's copy alike: the flow crosses the 0.01 kg/s
+    threshold when the opening reaches 0.01 / (full-open flow), and the grain lights the
+    ignition delay (0.1 s) after that instant, to 1e-9 s, whatever the bus step."""
+    from hybrid_sitl.components.feed_link import OutletReader
+    from hybrid_sitl.models.injector import upstream_mass_flow
+    feeds, motors, motor = _coupled(n2o_table, "tank", 40)
+    assert feeds[1]["valve_position"] == pytest.approx(0.1, abs=1e-12)
+    up = OutletReader()(feeds[0]).upstream
+    full = upstream_mass_flow(up, 101325.0, 1.0)[0]
+    crossing_s = 0.1 * 0.01 / full          # stroke time x threshold opening
+    assert motor._ignition_t_s == pytest.approx(crossing_s + 0.1, abs=1e-9)
+    lit = next(k for k, m in enumerate(motors) if m["burning"])
+    assert lit == 11                         # first step ending after 0.1 + crossing_s
