@@ -18,7 +18,7 @@ Measured (5 / 10 / 20 ms):
 - SSRP static fire: 4692.4 N, +0.02 / +0.05 / +0.11 %; 29.03 bar, +0.02 / +0.04 /
   +0.09 %; 48156 N s, +0.02 / +0.04 / +0.13 %; 12.594 s, +0.05 / +0.05 / +0.21 %.
 - Phoenix-1A flight: 2955.3 N, +0.03 / +0.05 / +0.04 %; 29.77 bar, +0.02 / +0.04 /
-  +0.04 %; impulse to 45 s 39322 N s, +0.02 / +0.03 / +0.08 %; depletion +0.05 / +0.05 /
+  +0.04 %; impulse to 45 s 39250 N s, +0.02 / +0.03 / +0.08 %; depletion +0.05 / +0.05 /
   +0.20 %; apogee 5164.0 m, +0.06 / +0.08 / +0.21 % (the vehicle holds the thrust over a
   bus step).
 

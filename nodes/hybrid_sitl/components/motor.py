@@ -236,6 +236,7 @@ class Motor(Component):
             self._props = None
             self._last = None
             self._at_ambient = True     # unlit and emptied to the ambient pressure
+            self._grain_memo = (math.nan, 0.0)   # (port radius, fuel left) last reported
         self._thrust = 0.0
 
     # --- step ------------------------------------------------------------------------------
@@ -478,7 +479,10 @@ class Motor(Component):
         p: MotorParams = self.params
         assert p.grain is not None
         st, last = self._chamber, self._last
-        grain_kg = float(grain_model.fuel_mass_kg(p.grain, st.port_radius_m))
+        if self._grain_memo[0] != st.port_radius_m:
+            self._grain_memo = (st.port_radius_m,
+                                float(grain_model.fuel_mass_kg(p.grain, st.port_radius_m)))
+        grain_kg = self._grain_memo[1]
         msg = _CHAMBER_MOTOR_STATE.copy()
         msg.update(header=header(t_ns), ignited=self._ignition_t_s is not None,
                    burning=self._ignition.lit, burnt_through=self._burnt_through,

@@ -305,6 +305,12 @@ def step(s: FeedState, p: FeedParams, dt_s: float, chamber_pressure_pa: float,
     h = dt_s / n
     tank, pos, t_burn, started = s.tank, s.valve_position, s.burn_time_s, s.valve_started
     still = out is not None and out.n2o_kg_s == 0.0 and out.helium_kg_s == 0.0
+    if still and pos == valve_command and (started or pos == 0.0):
+        # Nothing drawn and the valve at rest: only the burn clock moves.
+        for _ in range(n if started else 0):
+            t_burn += h
+        new_state = FeedState(tank, pos, t_burn, started)
+        return new_state, report(new_state, p, chamber_pressure_pa, dt_s, before, props)
     for _ in range(n):
         valve = mean_position(pos, valve_command, h, p.valve)
         new_pos = slew(pos, valve_command, h, p.valve)
