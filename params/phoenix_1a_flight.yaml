@@ -47,12 +47,14 @@
 #   (DESIGN.md sensor models, their default noise).
 /**:
   ros__parameters:
-    # Bus period 10 ms (graph speed). The FC accuracy targets hold at 10 ms; against 5 ms
-    # the Stanford apogee moves 0.5 %, but the feed-motor coupling (one step of lag each
-    # way) rings for ~0.5 s after ignition, which lifts the PEAK thrust and chamber
-    # pressure by ~8 % (2047 N / 39.0 bar against 1899 N / 36.4 bar at 5 ms): use the
-    # static-fire scenarios (5 ms) for motor peaks.
-    step_s: 0.01
+    # Bus period 20 ms (graph speed). The motor integrates the injector against its own
+    # chamber pressure (issue 10), so the propulsion does not ring on the bus: against a
+    # 1 ms bus the peak thrust moves +0.04 %, chamber pressure +0.04 %, impulse +0.08 %,
+    # liquid depletion +0.20 % (read at the bus step) and apogee +0.21 %
+    # (tests/validation/test_bus_step.py). Flight computer at 20 / 10 / 5 ms: APOGEE
+    # +0.09 / +0.07 / +0.06 s after the true apogee (target 1 s), estimate 0.0004 % off
+    # (target 2 %), main deployed 0.95 / 0.45 / 0.13 m below 457.2 m (target 40 m).
+    step_s: 0.02
     seed: 0
 
 sim_clock:
@@ -130,7 +132,11 @@ oxidiser_feed:
   ros__parameters:
     mode: real                   # real (CoolProp) or ideal (HRPC eqs 1-11); validate runs both
     method: tank                 # self-pressurising blowdown (HRPC flow method 3)
-    max_substep_s: 0.005
+    # The tank's RK4 substep. The motor integrates the injector against its chamber (the
+    # stiff part); the tank only gives up what the motor drew, at a constant rate over the
+    # step, and changes over seconds: one substep per bus step up to 20 ms (the 1/5/10/20 ms
+    # buses agree within 0.2 %, tests/validation/test_bus_step.py).
+    max_substep_s: 0.02
     # 20.8 kg N2O + 0.022 kg He reach 65 bar (Table 2 initial pressure) at the fill
     # temperature solved per tank model: 298.05 K (ideal) / 299.43 K (real).
     fill_pressure_pa: 6.5e+6

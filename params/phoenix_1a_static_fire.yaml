@@ -1,6 +1,7 @@
 # phoenix_1a_static_fire: UKZN Phoenix-1A's PV-1 flight motor on the test stand (no vehicle),
-# HRPC paper section 4, Table 2 (/work/shared/papers/hrpc_hybrid_motor_performance_2017.txt),
-# targets in /work/shared/VALIDATION.md. Hot-fire test (August 2013): peak thrust 3156.9 N
+# HRPC paper (Genevieve, Pitot de la Beaujardiere, Brooks, "A Computational Tool for
+# Predicting Hybrid Rocket Motor Performance", 2017) section 4, Table 2; targets in the
+# project's validation cases (VALIDATION.md). Hot-fire test (August 2013): peak thrust 3156.9 N
 # at 2.2 s with 36.8 bar chamber pressure, steady about 10 s until the liquid N2O ran out.
 #
 # Sources: "HRPC" = the paper's list of model inputs i)-x) (section 4); "Table 2" = PV-1
@@ -46,7 +47,11 @@ oxidiser_feed:
   ros__parameters:
     mode: real                   # real (CoolProp) or ideal (HRPC eqs 1-11); validate runs both
     method: tank                 # self-pressurising blowdown (HRPC flow method 3)
-    max_substep_s: 0.005
+    # The tank's RK4 substep. The motor integrates the injector against its chamber (the
+    # stiff part); the tank only gives up what the motor drew, at a constant rate over the
+    # step, and changes over seconds: one substep per bus step up to 20 ms (the 1/5/10/20 ms
+    # buses agree within 0.2 %, tests/validation/test_bus_step.py).
+    max_substep_s: 0.02
     # 20.8 kg N2O + 0.022 kg He reach 65 bar (Table 2 initial pressure) at the fill
     # temperature solved per tank model: 298.05 K (ideal) / 299.43 K (real).
     fill_pressure_pa: 6.5e+6

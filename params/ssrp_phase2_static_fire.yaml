@@ -1,6 +1,7 @@
 # ssrp_phase2_static_fire: the Stanford Sounding Rocket Programme phase-2 motor as HRPC
-# modelled it (HRPC paper section 3.3, Table 1 and assumptions 1-5,
-# /work/shared/papers/hrpc_hybrid_motor_performance_2017.txt), on a test stand (no vehicle).
+# modelled it (HRPC paper, Genevieve et al., "A Computational Tool for Predicting Hybrid
+# Rocket Motor Performance", 2017: section 3.3, Table 1 and assumptions 1-5), on a test
+# stand (no vehicle).
 # Targets (VALIDATION.md): peak thrust 4500-6500 N (reported: above 5000 N, HRPC higher
 # than Karabeyoglu's 5000 N); liquid phase ends 10-15 s (Karabeyoglu 11.2 s, HRPC 13.8 s).
 #
@@ -33,7 +34,11 @@ oxidiser_feed:
   ros__parameters:
     mode: real                   # real (CoolProp) or ideal (HRPC eqs 1-11); validate runs both
     method: tank                 # self-pressurising blowdown (HRPC flow method 3)
-    max_substep_s: 0.005
+    # The tank's RK4 substep. The motor integrates the injector against its chamber (the
+    # stiff part); the tank only gives up what the motor drew, at a constant rate over the
+    # step, and changes over seconds: one substep per bus step up to 20 ms (the 1/5/10/20 ms
+    # buses agree within 0.2 %, tests/validation/test_bus_step.py).
+    max_substep_s: 0.02
     fill_pressure_pa: 0.0        # 0: use tank.temperature_k (no helium to set a pressure)
     tank_length_m: 1.2           # assumed internal length (only for liquid_column_length_m)
     tank:

@@ -28,14 +28,13 @@ from dataclasses import dataclass
 from functools import lru_cache
 from typing import Literal
 
-from scipy.optimize import brentq
-
 from hybrid_sitl.models.errors import require, require_positive
 from hybrid_sitl.models.thermochem import vandenkerckhove
 
 __all__ = ["NozzleParams", "NozzleResult", "REGIME_NO_FLOW", "REGIME_SUBSONIC",
            "REGIME_SHOCK_IN_NOZZLE", "REGIME_SUPERSONIC", "area_ratio", "pressure_ratio",
            "mach_from_pressure_ratio", "mach_from_area_ratio", "critical_pressure_ratios",
+           "critical_table",
            "ideal_momentum_cf", "evaluate"]
 
 REGIME_NO_FLOW = 0
@@ -96,28 +95,98 @@ def mach_from_pressure_ratio(p_over_p0: float, gamma: float) -> float:
                          0.0))
 
 
+_LAST_ROOT: dict[tuple[float, bool], float] = {}   # warm starts: gamma changes little
+
+
 @lru_cache(maxsize=4096)
 def mach_from_area_ratio(eps: float, gamma: float, supersonic: bool) -> float:
-    """Root of the area-Mach relation (subsonic or supersonic branch)."""
+    """Root of the area-Mach relation (subsonic or supersonic branch).
+
+    Newton on ln(A/A*) - ln(eps), d ln(A/A*)/dM = 2 (M^2 - 1) / (M (2 + (k - 1) M^2)), kept
+    inside the branch's bracket (1, 200) or (0, 1) by bisection, from the last root found
+    for this area ratio (or the branch's asymptote); converged to 1e-15.
+    """
     require(eps >= 1.0, "expansion_ratio", eps, "must be >= 1")
     if eps == 1.0:
         return 1.0
-    def f(m):
-        return (math.log(area_ratio(m, gamma)) - math.log(eps))
-    if supersonic:
-        return brentq(f, 1.0 + 1e-12, 200.0, xtol=1e-13, rtol=1e-13)
-    return brentq(f, 1e-12, 1.0 - 1e-12, xtol=1e-15, rtol=1e-13)
+    k = gamma
+    target = math.log(eps)
+    lo, hi = (1.0, 200.0) if supersonic else (0.0, 1.0)
+    m = _LAST_ROOT.get((eps, supersonic), 0.0)
+    if not lo < m < hi:
+        # The large-M asymptote A/A* ~ c q M^(2/(k-1)), or the small-M one c / M.
+        c = (2.0 / (k + 1.0)) ** (0.5 * (k + 1.0) / (k - 1.0))
+        q = (0.5 * (k - 1.0)) ** (0.5 * (k + 1.0) / (k - 1.0))
+        m = min(max((eps / (c * q)) ** (0.5 * (k - 1.0)), 1.0 + 1e-6), hi - 1e-6) \
+            if supersonic else min(max(c / eps, 1e-12), 1.0 - 1e-6)
+    for _ in range(60):
+        f = math.log(area_ratio(m, k)) - target
+        # ln(A/A*) decreases on the subsonic branch, increases on the supersonic one
+        if (f > 0.0) == supersonic:
+            hi = m
+        else:
+            lo = m
+        slope = 2.0 * (m * m - 1.0) / (m * (2.0 + (k - 1.0) * m * m))
+        step = f / slope if slope != 0.0 else 0.0
+        new = m - step
+        if not lo < new < hi:
+            new = 0.5 * (lo + hi)
+        if abs(new - m) <= 1e-15 * max(m, 1e-300):
+            m = new
+            break
+        m = new
+    _LAST_ROOT[(eps, supersonic)] = m
+    return m
 
 
 @lru_cache(maxsize=4096)
 def critical_pressure_ratios(eps: float, gamma: float) -> tuple[float, float, float]:
     """(r1, r2, r3) = pa/pc at the first, second and third critical points."""
-    m_sub = mach_from_area_ratio(eps, gamma, False)
-    m_sup = mach_from_area_ratio(eps, gamma, True)
+    r1, r2, r3, _ = _critical(eps, gamma)
+    return r1, r2, r3
+
+
+def _critical(eps: float, gamma: float) -> tuple[float, float, float, float]:
+    """(r1, r2, r3, supersonic exit Mach) solved at (eps, gamma)."""
+    m_sub = mach_from_area_ratio.__wrapped__(eps, gamma, False)
+    m_sup = mach_from_area_ratio.__wrapped__(eps, gamma, True)
     r1 = pressure_ratio(m_sub, gamma)
     r3 = pressure_ratio(m_sup, gamma)
     r2 = r3 * (1.0 + 2.0 * gamma / (gamma + 1.0) * (m_sup * m_sup - 1.0))
-    return r1, r2, r3
+    return r1, r2, r3, m_sup
+
+
+GAMMA_GRID = (1.05, 1.70, 2.5e-4)   # the interpolated range of k and its step
+
+
+class _CriticalTable:
+    """:func:`_critical` of one area ratio on a fine k grid, linearly interpolated: the
+    chamber's k changes every evaluation, so a cache on k would always miss. Interpolation
+    error below 1e-8 relative (tests/unit/motor/test_nozzle.py); outside the grid the
+    relations are solved."""
+
+    def __init__(self, eps: float) -> None:
+        lo, hi, dk = GAMMA_GRID
+        n = round((hi - lo) / dk) + 1
+        self.rows = [_critical(eps, lo + i * dk) for i in range(n)]
+        self.eps = eps
+
+    def at(self, gamma: float) -> tuple[float, float, float, float]:
+        lo, _, dk = GAMMA_GRID
+        x = (gamma - lo) / dk
+        i = int(x)
+        if x < 0.0 or i >= len(self.rows) - 1:
+            return _critical(self.eps, gamma)
+        f = x - i
+        a, b = self.rows[i], self.rows[i + 1]
+        return (a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1]), a[2] + f * (b[2] - a[2]),
+                a[3] + f * (b[3] - a[3]))
+
+
+@lru_cache(maxsize=16)
+def critical_table(eps: float) -> _CriticalTable:
+    """The interpolated critical ratios of area ratio ``eps`` (built on first use, ~15 ms)."""
+    return _CriticalTable(eps)
 
 
 def ideal_momentum_cf(gamma: float, pe_over_pc: float) -> float:
@@ -143,7 +212,7 @@ def evaluate(params: NozzleParams, chamber_pressure_pa: float, ambient_pressure_
         return NozzleResult(REGIME_NO_FLOW, 0.0, 0.0, 0.0, pa, 0.0)
     choked_flow = pc * at / c_star_m_s
     rt0 = (c_star_m_s * vandenkerckhove(k)) ** 2          # R T0 consistent with c*
-    r1, r2, r3 = critical_pressure_ratios(eps, round(k, 6))
+    r1, r2, r3, m_sup = critical_table(eps).at(k)
     ratio = pa / pc
     if ratio >= r1:                                        # subsonic throughout
         m_e = mach_from_pressure_ratio(ratio, k)
@@ -165,5 +234,4 @@ def evaluate(params: NozzleParams, chamber_pressure_pa: float, ambient_pressure_
     pe_ratio = exit_pressure_ratio if use_cea else r3
     cf_mom = cf_optimum if use_cea else ideal_momentum_cf(k, pe_ratio)
     cf = lam * cf_mom + (pe_ratio - ratio) * eps          # HRPC eq. 23
-    m_e = mach_from_area_ratio(eps, round(k, 6), True)
-    return NozzleResult(REGIME_SUPERSONIC, choked_flow, cf * pc * at, cf, pe_ratio * pc, m_e)
+    return NozzleResult(REGIME_SUPERSONIC, choked_flow, cf * pc * at, cf, pe_ratio * pc, m_sup)
