@@ -4,7 +4,7 @@ from setuptools import find_packages, setup
 
 PACKAGE = "hybrid_sitl"
 NODES = ("sim_clock", "oxidiser_feed", "motor", "vehicle", "flight_computer", "bag_recorder",
-         "component_node")
+         "component_node", "bag_player")
 
 setup(
     name=PACKAGE,

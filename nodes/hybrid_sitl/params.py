@@ -47,12 +47,15 @@ class ScenarioError(Exception):
     """A scenario file is missing, unparsable or has a bad parameter. One line, exit 2."""
 
 
-def load_yaml(path: Path) -> dict[str, Any]:
-    """Read a ROS 2 parameter file: ``{node: {ros__parameters: {...}}}``."""
-    try:
-        text = path.read_text()
-    except OSError as exc:
-        raise ScenarioError(f"{path}: cannot read scenario file ({exc.strerror})") from None
+def load_yaml(path: Path, text: str | None = None) -> dict[str, Any]:
+    """Read a ROS 2 parameter file: ``{node: {ros__parameters: {...}}}``; ``text``: its
+    content when it does not come from the file (a bag's stored scenario), ``path`` then
+    only names it in errors."""
+    if text is None:
+        try:
+            text = path.read_text()
+        except OSError as exc:
+            raise ScenarioError(f"{path}: cannot read scenario file ({exc.strerror})") from None
     try:
         data = yaml.load(text, Loader=_Loader)  # noqa: S506 - a SafeLoader subclass
     except yaml.YAMLError as exc:
@@ -70,6 +73,15 @@ def load_yaml(path: Path) -> dict[str, Any]:
             raise ScenarioError(f"{path}: {node}.ros__parameters must be a mapping")
         out[str(node).lstrip("/") if node != ALL_NODES else ALL_NODES] = unflatten(params)
     return out
+
+
+def parse_value(text: str) -> Any:
+    """One parameter value written as in a scenario file (``300``, ``6.5e6``, ``true``,
+    ``[1, 2]``, ``flight``), read as the scenario files are read."""
+    try:
+        return yaml.load(text, Loader=_Loader)  # noqa: S506 - a SafeLoader subclass
+    except yaml.YAMLError:
+        raise ScenarioError(f"{text!r}: not a YAML value") from None
 
 
 def unflatten(params: Mapping[str, Any]) -> dict[str, Any]:

@@ -5,6 +5,7 @@
     hybrid-sitl launch-file SCENARIO            the run as a ROS 2 YAML launch file
     hybrid-sitl bag info|verify|recover|export BAG   bag tools
     hybrid-sitl report BAG --out DIR            figures and index.html of a run
+    hybrid-sitl replay BAG [--into NODE]        a bag on the sim clock; avionics regression
 
 Each command lives in its own module of this package and registers its parser in
 :data:`COMMANDS`. Exit codes: :mod:`hybrid_sitl.exit_codes`.
@@ -22,7 +23,7 @@ from hybrid_sitl import exit_codes
 from hybrid_sitl.params import ScenarioError
 
 # Modules of this package with ``register(subparsers)``; each sets ``func`` on its parser.
-COMMANDS = ("run", "validate", "launch_file", "bag", "report")
+COMMANDS = ("run", "validate", "launch_file", "bag", "report", "replay")
 
 
 def parser() -> argparse.ArgumentParser:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import sys
 import time
 from pathlib import Path
 from typing import Any
@@ -42,3 +43,20 @@ def print_summary(summary: dict[str, Any]) -> None:
     for key in ("bag", "report"):
         if key in summary:
             print(f"{key}: {summary[key]}")
+
+
+def progress_printer() -> Any:
+    """A callable showing ``sim t`` and the real-time factor on a terminal (None: clear)."""
+    tty = sys.stdout.isatty()
+    wall0 = time.perf_counter()
+
+    def show(t_s: float | None) -> None:
+        if not tty:
+            return
+        if t_s is None:
+            sys.stdout.write("\r\033[K")
+        else:
+            rtf = t_s / max(time.perf_counter() - wall0, 1e-9)
+            sys.stdout.write(f"\r  sim t = {t_s:8.2f} s   real-time factor {rtf:.1f}x\033[K")
+        sys.stdout.flush()
+    return show

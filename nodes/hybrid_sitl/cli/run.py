@@ -7,11 +7,10 @@ import json
 import shutil
 import sys
 import tempfile
-import time
 from pathlib import Path
 from typing import Any
 
-from hybrid_sitl.cli.common import default_bag, print_summary
+from hybrid_sitl.cli.common import default_bag, print_summary, progress_printer
 from hybrid_sitl.params import ScenarioError
 
 
@@ -107,7 +106,7 @@ def _run_batch(scen: Any, args: argparse.Namespace, bag: Path) -> dict[str, Any]
     from hybrid_sitl.io.bags import BagWriter
     from hybrid_sitl.io.bags.metadata import run_custom_data
 
-    progress = _progress_printer()
+    progress = progress_printer()
     result = run_batch(scen.data, seed=args.seed, t_end_s=args.t_end, nodes=scen.nodes,
                        scenario_name=scen.name, progress=progress)
     progress(None)
@@ -162,22 +161,6 @@ def _run_graph(scen: Any, args: argparse.Namespace, bag: Path) -> tuple[dict | N
                          end_reason=outcome.reason, late_messages=outcome.late_messages), 0
     finally:
         shutil.rmtree(summary_file.parent, ignore_errors=True)
-
-
-def _progress_printer() -> Any:
-    tty = sys.stdout.isatty()
-    wall0 = time.perf_counter()
-
-    def show(t_s: float | None) -> None:
-        if not tty:
-            return
-        if t_s is None:
-            sys.stdout.write("\r\033[K")
-        else:
-            rtf = t_s / max(time.perf_counter() - wall0, 1e-9)
-            sys.stdout.write(f"\r  sim t = {t_s:8.2f} s   real-time factor {rtf:.1f}x\033[K")
-        sys.stdout.flush()
-    return show
 
 
 def _report(bag: Path, summary: dict[str, Any]) -> Path:

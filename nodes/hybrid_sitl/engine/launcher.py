@@ -8,7 +8,8 @@ conductor ``sim_clock``, the hosted nodes and the recorder), all with ``--ros-ar
 --params-file SCENARIO --params-file OVERRIDES``. It shows each process's log lines with
 the node's name, the progress on a terminal, and on the end of the run, Ctrl-C, SIGTERM or
 the death of any process stops every process it started (SIGINT, then SIGKILL after a grace
-period), recorder last so the bag is finalised.
+period), recorder last so the bag is finalised. :class:`ReplayLauncher` does the same for
+``hybrid-sitl replay``: the bag player and the processes started next to it.
 """
 
 from __future__ import annotations
@@ -89,8 +90,13 @@ def ros_environment(container: bool = False) -> dict[str, str]:
 class Launcher:
     """Owns the child processes of one run."""
 
+    STATUS = CONTAINER   # the process whose PROGRESS, END and LATE lines are read
+
     def __init__(self, run: GraphRun, log: Callable[[str], None] | None = None) -> None:
         self.run = run
+        self._init_processes(log)
+
+    def _init_processes(self, log: Callable[[str], None] | None) -> None:
         self.log = log if log is not None else (lambda text: print(text, flush=True))
         self.procs: dict[str, subprocess.Popen] = {}
         self.threads: dict[str, threading.Thread] = {}
@@ -149,7 +155,7 @@ class Launcher:
         """Start one process in its own session (our signals reach it only through us)."""
         proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                                 stdin=subprocess.DEVNULL,
-                                env=ros_environment(container=name == CONTAINER),
+                                env=ros_environment(container=name == self.STATUS),
                                 start_new_session=True, text=True, bufsize=1)
         self.procs[name] = proc
         thread = threading.Thread(target=self._pump, args=(name, proc), daemon=True)
@@ -160,7 +166,7 @@ class Launcher:
         assert proc.stdout is not None
         for line in proc.stdout:
             line = line.rstrip("\n")
-            if name == CONTAINER:
+            if name == self.STATUS:
                 if line.startswith("PROGRESS "):
                     self._progress(line)
                     continue
@@ -256,6 +262,10 @@ class Launcher:
             module = name if name in _NODE_MODULES else "component_node"
             self.start(name, self.command(name, module, overrides))
         self.start(CONTAINER, self.command(CONTAINER, "container", overrides))
+        return self._wait(CONTAINER, wall0)
+
+    def _wait(self, main: str, wall0: float) -> GraphOutcome:
+        """Until the ``main`` process ends (its outcome), a signal, or another one dies."""
         while True:
             time.sleep(0.05)
             if self.interrupted is not None:
@@ -264,13 +274,13 @@ class Launcher:
                 return GraphOutcome(exit_codes.interrupted(self.interrupted),
                                     f"interrupted by {name}",
                                     wall_time_s=time.monotonic() - wall0)
-            clock = self.procs[CONTAINER].poll()
+            clock = self.procs[main].poll()
             if clock is not None:
-                self.threads[CONTAINER].join(timeout=2.0)   # its END line
+                self.threads[main].join(timeout=2.0)   # its END line
                 return self._outcome(clock, wall0)
             for name, proc in self.procs.items():
                 code = proc.poll()
-                if code is not None and name != CONTAINER:
+                if code is not None and name != main:
                     self._print(f"[launcher] node {name} exited with code {code}: "
                                 "stopping the run")
                     failed = exit_codes.BAD_INPUT if code == exit_codes.BAD_INPUT \
@@ -296,3 +306,36 @@ class Launcher:
 # Node names that have a node module of their own; any other runs through component_node.
 _NODE_MODULES = frozenset({"oxidiser_feed", "motor", "vehicle", "flight_computer",
                            "acs_controller", RECORDER})
+
+
+# -- replay ------------------------------------------------------------------------------------
+PLAYER = "bag_player"
+
+
+@dataclass
+class ReplayRun:
+    """What ``hybrid-sitl replay`` starts: the bag player with its parameter file and, next
+    to it, any process that works on the replayed flight (``extra``: name -> command line;
+    the MAVLink bridge of ``--mavlink``). They run free on the player's ``/clock``."""
+
+    params_file: Path
+    extra: dict[str, list[str]] = field(default_factory=dict)
+
+
+class ReplayLauncher(Launcher):
+    """Starts the player (``nodes/bag_player.py``) and the ``extra`` processes, shows their
+    log lines and the player's progress; the end of the player, Ctrl-C, SIGTERM or the death
+    of any process stops them all (the graph run's command and overrides are not used)."""
+
+    STATUS = PLAYER
+
+    def __init__(self, replay: ReplayRun, log: Callable[[str], None] | None = None) -> None:
+        self.replay = replay
+        self._init_processes(log)
+
+    def _execute(self, wall0: float) -> GraphOutcome:
+        for name, cmd in self.replay.extra.items():
+            self.start(name, cmd)
+        self.start(PLAYER, [sys.executable, "-m", f"hybrid_sitl.nodes.{PLAYER}", "--ros-args",
+                            "--params-file", str(self.replay.params_file)])
+        return self._wait(PLAYER, wall0)

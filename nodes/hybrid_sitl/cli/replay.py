@@ -1,0 +1,270 @@
+"""``hybrid-sitl replay BAG``: a recorded flight back on the sim clock, or avionics re-run on it.
+
+    replay BAG [--rate R] [--topics T ...] [--start S] [--end S] [--loop]
+               [--participant NAME]... [--mavlink URL]
+        publish /clock and every recorded message at its recorded time, as
+        ``ros2 bag play --clock`` (nodes/bag_player.py); --rate 0: as fast as the
+        subscribers take it, in lockstep with the --participant nodes
+    replay BAG --into NODE [--component module:Class] [--scenario FILE]
+               [--set NODE.PARAM=VALUE]... [--participant NAME] [--tolerance S]
+               [--end S] [--record PATH] [--json FILE]
+        open-loop regression: a fresh NODE (ours, --component, or a user's node given with
+        --participant, in lockstep over DDS) gets the recorded inputs; its outputs are
+        compared with the recorded ones (engine/replay_compare.py). Exit 1 when an event
+        appears, disappears or moves by more than --tolerance (default one step).
+
+A missing, truncated or corrupt bag (a CRC failure names the chunk), an unknown topic, a
+bag without the topics a replay-into needs, a bad --set: one line, exit 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib.util
+import json
+import math
+import shutil
+import sys
+import tempfile
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from hybrid_sitl import exit_codes
+from hybrid_sitl.cli.common import progress_printer
+from hybrid_sitl.params import ScenarioError
+
+MAVLINK_MODULE = "hybrid_sitl.nodes.mavlink_bridge"
+_INTO_ONLY = ("component", "scenario", "set", "tolerance", "record", "json")
+
+
+def register(sub: Any) -> None:
+    """Add the ``replay`` parser."""
+    r = sub.add_parser("replay", help="replay a bag on the sim clock, or re-run a component "
+                                      "on it and compare (--into)")
+    r.add_argument("path", type=Path, metavar="BAG")
+    r.add_argument("--rate", type=float, metavar="R",
+                   help="1 as recorded (default), 2 twice as fast, 0 as fast as the "
+                        "subscribers take it (lockstep)")
+    r.add_argument("--topics", nargs="+", metavar="T", help="only these topics (and /clock)")
+    r.add_argument("--start", type=float, metavar="S", help="bag time to start at [s]")
+    r.add_argument("--end", type=float, metavar="S", help="bag time to stop at [s]")
+    r.add_argument("--loop", action="store_true", help="start again at the end")
+    r.add_argument("--participant", action="append", default=[], metavar="NAME",
+                   help="a node that joins the replay in lockstep (StepDone per tick)")
+    r.add_argument("--mavlink", metavar="URL",
+                   help="also start the MAVLink bridge on the replayed flight")
+    r.add_argument("--into", metavar="NODE",
+                   help="re-run NODE (flight_computer, ...) on the recorded inputs and "
+                        "compare its outputs with the recorded ones")
+    r.add_argument("--component", metavar="MODULE:CLASS",
+                   help="--into with this component class instead of ours")
+    r.add_argument("--scenario", type=Path, metavar="FILE",
+                   help="--into: the run's parameters (default: the scenario in the bag)")
+    r.add_argument("--set", action="append", default=[], metavar="NODE.PARAM=VALUE",
+                   help="--into: change one parameter of NODE (repeatable)")
+    r.add_argument("--tolerance", type=float, metavar="S",
+                   help="--into: an event may move this much [s] (default one step)")
+    r.add_argument("--record", type=Path, metavar="PATH",
+                   help="--into: write the new outputs as a bag")
+    r.add_argument("--json", type=Path, metavar="FILE",
+                   help="--into: write the comparison as JSON")
+    r.set_defaults(func=cmd_replay)
+
+
+def _check_args(args: argparse.Namespace) -> None:
+    for name in ("rate", "start", "end", "tolerance"):
+        value = getattr(args, name)
+        if value is not None and not (math.isfinite(value) and value >= 0.0):
+            raise ScenarioError(f"--{name} {value}: must be a finite number >= 0")
+    if args.rate is not None and args.rate > 1000.0:
+        raise ScenarioError(f"--rate {args.rate}: must be in [0, 1000]")
+    if args.start is not None and args.end is not None and args.start > args.end:
+        raise ScenarioError(f"--start {args.start} is after --end {args.end}")
+    args.participant = [n if n.startswith("/") else f"/{n}" for n in args.participant]
+    if args.into is None:
+        given = [f"--{n}" for n in _INTO_ONLY if getattr(args, n) not in (None, [])]
+        if given:
+            raise ScenarioError(f"{', '.join(given)}: only with --into NODE")
+        if args.loop and args.participant:
+            raise ScenarioError("--loop: not in lockstep with --participant (time would run "
+                                "backwards for them)")
+        return
+    for flag, bad in (("--topics", args.topics), ("--start", args.start),
+                      ("--loop", args.loop)):
+        if bad:
+            raise ScenarioError(f"{flag}: not with --into (the component gets its own "
+                                "inputs, from t = 0, once)")
+    if args.participant:
+        if len(args.participant) > 1:
+            raise ScenarioError("--into: one --participant stands in for the component")
+        if args.set or args.component or args.scenario:
+            raise ScenarioError("--set/--component/--scenario: with --participant the node's "
+                                "parameters are its own")
+    elif args.rate is not None or args.mavlink:
+        raise ScenarioError("--rate/--mavlink: the in-process replay runs without ROS as "
+                            "fast as it can; replay into a node over DDS with --participant")
+    if args.record is not None and args.record.exists():
+        raise ScenarioError(f"--record {args.record}: already exists; choose a new path")
+
+
+def cmd_replay(args: argparse.Namespace) -> int:
+    """``hybrid-sitl replay``; a BagError becomes one line and exit 2."""
+    from hybrid_sitl.io.bags import BagError
+
+    _check_args(args)
+    try:
+        if args.into is not None:
+            return _replay_into(args)
+        return _replay(args)
+    except BagError as exc:
+        raise ScenarioError(" ".join(str(exc).split())) from None
+
+
+# -- publishing the bag --------------------------------------------------------------------
+def mavlink_command(url: str) -> list[str]:
+    """The MAVLink bridge's command line next to the player (on the player's /clock)."""
+    if importlib.util.find_spec(MAVLINK_MODULE) is None:
+        raise ScenarioError(f"--mavlink {url}: the MAVLink bridge ({MAVLINK_MODULE}) is not "
+                            "in this installation")
+    return [sys.executable, "-m", MAVLINK_MODULE, "--ros-args", "-p", "use_sim_time:=true",
+            "-p", f"url:={url}"]
+
+
+def _player_params(values: dict[str, Any]) -> Any:
+    """The player's parameters, validated here (one line) before any process starts."""
+    from hybrid_sitl.engine.replay import PlayerParams, plan_replay
+    from hybrid_sitl.io.bags.reader import bag_definitions
+    from hybrid_sitl.models.errors import ParameterError
+    from hybrid_sitl.params import build
+
+    try:
+        params = build(PlayerParams, values)
+    except ParameterError as exc:
+        raise ScenarioError(f"replay: {exc}") from None
+    plan_replay(params)
+    bag_definitions(params.bag)   # an unreadable MCAP summary or database: now, not later
+    return params
+
+
+def _play(values: dict[str, Any], mavlink: str | None) -> int:
+    """Run the player (and the bridge) to the end; the outcome's exit code."""
+    from hybrid_sitl.engine.launcher import PLAYER, ReplayLauncher, ReplayRun
+
+    _player_params(values)
+    extra = {"mavlink_bridge": mavlink_command(mavlink)} if mavlink else {}
+    tmp = Path(tempfile.mkdtemp(prefix="hybrid_sitl_replay_"))
+    errors: list[str] = []
+
+    def log(line: str) -> None:
+        if line.startswith(f"[{PLAYER}] [ERROR] "):
+            errors.append(line.split("] ", 2)[2])
+        print(line, flush=True)
+
+    try:
+        params_file = tmp / "player.yaml"
+        clean = {k: (list(v) if isinstance(v, tuple) else v) for k, v in values.items()
+                 if v not in ((), [], None)}
+        params_file.write_text(yaml.safe_dump({PLAYER: {"ros__parameters": clean}}))
+        outcome = ReplayLauncher(ReplayRun(params_file, extra), log=log).execute()
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+    if outcome.exit_code != 0:
+        why = errors[-1] if errors else outcome.reason
+        print(f"hybrid-sitl: replay failed: {why}", file=sys.stderr)
+    return outcome.exit_code
+
+
+def _replay(args: argparse.Namespace) -> int:
+    from hybrid_sitl.engine.replay import MAX_TIME_S
+
+    values: dict[str, Any] = {
+        "bag": str(args.path), "rate": 1.0 if args.rate is None else args.rate,
+        "topics": tuple(args.topics or ()), "start_s": args.start or 0.0,
+        "end_s": MAX_TIME_S if args.end is None else args.end, "loop": args.loop,
+        "participants": tuple(args.participant)}
+    return _play(values, args.mavlink)
+
+
+# -- replay into a component ---------------------------------------------------------------
+def _replay_into(args: argparse.Namespace) -> int:
+    from hybrid_sitl.engine import replay_into
+
+    plan = replay_into.plan_into(args.path, args.into, component=args.component,
+                                 sets=args.set, scenario=args.scenario, end_s=args.end,
+                                 build=not args.participant)
+    if args.participant:
+        new = _collect_from_participant(args, plan)
+        if new is None:
+            return exit_codes.RUN_FAILED
+    else:
+        progress = progress_printer()
+        new = replay_into.run_open_loop(plan, progress)
+        progress(None)
+        if args.record is not None:
+            _write(args.record, plan, new)
+    return _report(args, plan, new)
+
+
+def _collect_from_participant(args: argparse.Namespace, plan: Any) -> list[Any] | None:
+    """Replay the inputs in lockstep with the participant; its outputs as records."""
+    from hybrid_sitl.engine.replay import MAX_TIME_S
+    from hybrid_sitl.io.bags import read_bag
+
+    tmp = Path(tempfile.mkdtemp(prefix="hybrid_sitl_into_"))
+    out = args.record if args.record is not None else tmp / "outputs"
+    try:
+        code = _play({"bag": str(args.path), "rate": args.rate or 0.0,
+                      "topics": plan.inputs, "start_s": 0.0,
+                      "end_s": MAX_TIME_S if args.end is None else args.end,
+                      "participants": tuple(args.participant),
+                      "collect_topics": plan.outputs, "collect_bag": str(out)}, args.mavlink)
+        if code != 0:
+            return None
+        return list(read_bag(out))
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+def _write(path: Path, plan: Any, records: list[Any]) -> None:
+    from hybrid_sitl.io.bags import BagWriter
+
+    with BagWriter(path, topics={t: plan.types[t] for t in plan.outputs},
+                   custom_data={"hybrid_sitl/replay_of": str(plan.bag),
+                                "hybrid_sitl/replay_changes": "; ".join(plan.changes)}) as w:
+        for rec in records:
+            w.write_msg(rec.topic, rec.t_ns, rec.msg)
+
+
+def _report(args: argparse.Namespace, plan: Any, new: list[Any]) -> int:
+    """Print the table of differences; exit 0, or 1 when an event differs."""
+    from hybrid_sitl import topics
+    from hybrid_sitl.engine import replay_into
+    from hybrid_sitl.engine.replay_compare import compare, format_table
+    from hybrid_sitl.io.bags import read_bag
+    from hybrid_sitl.summary.flight import true_altitude_m
+    from hybrid_sitl.timebase import s_to_ns
+
+    tolerance_ns = plan.step_ns if args.tolerance is None else s_to_ns(args.tolerance)
+    recorded = replay_into.recorded_outputs(plan)
+    cmp = compare(recorded, new, {t: plan.types[t] for t in plan.outputs}, tolerance_ns)
+    altitude = None
+    odom = next((t for t in plan.info.topics if t.name == topics.ODOM), None)
+    if odom is not None and odom.message_count and cmp.events:
+        records = list(read_bag(plan.bag, [topics.ODOM]))
+        altitude = lambda times: true_altitude_m(records, times)  # noqa: E731
+    who = args.participant[0] if args.participant else \
+        f"{plan.cls.__module__}:{plan.cls.__name__}"
+    print(f"replay of {plan.bag} into {plan.node} ({who}): t = 0 .. "
+          f"{plan.end_ns / 1e9:.3f} s, step {plan.step_ns / 1e9:g} s")
+    for change in plan.changes:
+        print(f"changed: {change}")
+    print(format_table(cmp, altitude))
+    if args.json is not None:
+        args.json.parent.mkdir(parents=True, exist_ok=True)
+        args.json.write_text(json.dumps({"bag": str(plan.bag), "node": plan.node,
+                                         "component": who, "changes": list(plan.changes),
+                                         **cmp.to_dict()}, indent=2) + "\n")
+    return exit_codes.OK if cmp.ok else exit_codes.DIFFERENT
+

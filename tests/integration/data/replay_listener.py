@@ -1,0 +1,93 @@
+#!/usr/bin/env python3
+"""A plain rclpy node (nothing of hybrid_sitl) that listens to a replay.
+
+    replay_listener.py listen OUT.json TOPIC TYPE        subscriber only
+    replay_listener.py participant OUT.json TOPIC TYPE   lockstep participant /replay_listener
+
+It subscribes to ``/clock`` and TOPIC (TYPE ``pkg/msg/Name``, header stamp first) and
+writes ``{"ticks": [[sim_ns, wall_s], ...], "messages": [[stamp_ns, wall_s], ...],
+"seen_at_tick": [[tick_ns, messages received so far], ...], "done_at": [[tick_ns, wall_s],
+...]}`` once nothing has arrived for 3 s (wall from time.monotonic()). As a participant it
+handles each tick after taking every message its reader holds, publishes
+``hybrid_msgs/StepDone`` stamped with the tick (and sleeps 20 ms before it on every 25th
+tick, so a player that did not wait would run ahead).
+"""
+
+from __future__ import annotations
+
+import importlib
+import json
+import sys
+import time
+
+import rclpy
+from rclpy.node import Node
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+from rosgraph_msgs.msg import Clock
+
+from hybrid_msgs.msg import StepDone
+
+QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
+
+
+def ns(stamp) -> int:
+    return stamp.sec * 1_000_000_000 + stamp.nanosec
+
+
+class Listener(Node):
+    def __init__(self, mode: str, topic: str, typename: str) -> None:
+        super().__init__("replay_listener")
+        pkg, _, name = typename.split("/")
+        cls = getattr(importlib.import_module(f"{pkg}.msg"), name)
+        self.mode = mode
+        self.ticks: list[tuple[int, float]] = []
+        self.messages: list[tuple[int, float]] = []
+        self.seen_at_tick: list[tuple[int, int]] = []
+        self.done_at: list[tuple[int, float]] = []
+        self.last = time.monotonic()
+        self.done_pub = self.create_publisher(StepDone, "/sim/step_done", QOS)
+        self.sub = self.create_subscription(cls, topic, self.on_msg, QOS)
+        self.create_subscription(Clock, "/clock", self.on_tick, QOS)   # last
+
+    def on_msg(self, msg) -> None:
+        self.last = time.monotonic()
+        self.messages.append((ns(msg.header.stamp), self.last))
+
+    def on_tick(self, msg: Clock) -> None:
+        self.last = time.monotonic()
+        t = ns(msg.clock)
+        self.ticks.append((t, self.last))
+        if self.mode != "participant":
+            return
+        with self.sub.handle:   # everything the reader holds now
+            while (taken := self.sub.handle.take_message(self.sub.msg_type, False)):
+                self.on_msg(taken[0])
+        self.seen_at_tick.append((t, len(self.messages)))
+        if len(self.ticks) % 25 == 0:
+            time.sleep(0.02)
+        done = StepDone(node=self.get_fully_qualified_name(), step=len(self.ticks) - 1)
+        done.header.stamp = msg.clock
+        self.done_pub.publish(done)
+        self.done_at.append((t, time.monotonic()))
+
+
+def main() -> None:
+    mode, out, topic, typename = sys.argv[1:5]
+    rclpy.init()
+    node = Listener(mode, topic, typename)
+    deadline = time.monotonic() + 120.0
+    try:
+        while time.monotonic() < deadline:
+            rclpy.spin_once(node, timeout_sec=0.05)
+            if node.ticks and time.monotonic() - node.last > 3.0:
+                break
+    finally:
+        with open(out, "w") as fh:
+            json.dump({"ticks": node.ticks, "messages": node.messages,
+                       "seen_at_tick": node.seen_at_tick, "done_at": node.done_at}, fh)
+        node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == "__main__":
+    main()
