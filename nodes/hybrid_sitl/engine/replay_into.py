@@ -22,6 +22,7 @@ the player publishes the inputs in lockstep and records its outputs
 from __future__ import annotations
 
 import copy
+import math
 import shlex
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass
@@ -77,7 +78,11 @@ def parse_set(text: str) -> tuple[str, str, Any]:
     if not sep or not dot or not node or not param or not value.strip():
         raise ScenarioError(f"--set {text}: expected NODE.PARAM=VALUE, e.g. "
                             "flight_computer.recovery.main_altitude_m=300")
-    return node, param, parse_value(value.strip())
+    parsed = parse_value(value.strip())
+    numbers = parsed if isinstance(parsed, list) else [parsed]
+    if any(isinstance(v, float) and not math.isfinite(v) for v in numbers):
+        raise ScenarioError(f"--set {node}.{param} = {parsed!r}: must be finite")
+    return node, param, parsed
 
 
 def _assign(section: dict[str, Any], param: str, value: Any) -> None:
@@ -180,13 +185,13 @@ def plan_into(bag: str | Path, node: str, *, component: str | None = None,
                         tuple(cls.publishes), types, end_ns, _clock_step_ns(info, scenario))
     scen, where = _scenario(info, scenario)
     section = copy.deepcopy(scen.get(node))
+    cls = _component(node, component or (section or {}).get("component_class"))
     if section is None and component is None:
         raise ScenarioError(f"{where}: no {node} section: the parameters of {node} are "
                             "not known; give them with --scenario FILE")
     section = section or {}
     if component is not None:
         section["component_class"] = component
-    cls = _component(node, section.get("component_class"))
     sets = tuple(sets)
     set_params = []
     try:

@@ -4,8 +4,8 @@
     replay_listener.py listen OUT.json TOPIC TYPE        subscriber only
     replay_listener.py participant OUT.json TOPIC TYPE   lockstep participant /replay_listener
 
-It subscribes to ``/clock`` and TOPIC (TYPE ``pkg/msg/Name``, header stamp first) and
-writes ``{"ticks": [[sim_ns, wall_s], ...], "messages": [[stamp_ns, wall_s], ...],
+It subscribes to ``/clock`` and TOPIC (TYPE ``pkg/msg/Name``, header stamp first), prints
+READY, and writes ``{"ticks": [[sim_ns, wall_s], ...], "messages": [[stamp_ns, wall_s], ...],
 "seen_at_tick": [[tick_ns, messages received so far], ...], "done_at": [[tick_ns, wall_s],
 ...]}`` once nothing has arrived for 3 s (wall from time.monotonic()). As a participant it
 handles each tick after taking every message its reader holds, publishes
@@ -75,6 +75,7 @@ def main() -> None:
     mode, out, topic, typename = sys.argv[1:5]
     rclpy.init()
     node = Listener(mode, topic, typename)
+    print("READY", flush=True)
     deadline = time.monotonic() + 120.0
     try:
         while time.monotonic() < deadline:

@@ -1,0 +1,179 @@
+"""Bad input to ``hybrid-sitl replay``: one line naming what is wrong, exit 2, and nothing
+started (no ROS process: these run before the player would)."""
+
+from __future__ import annotations
+
+import importlib.util
+import shutil
+import struct
+from collections.abc import Callable
+from pathlib import Path
+
+import pytest
+
+from hybrid_sitl import topics
+from hybrid_sitl.cli import main
+from hybrid_sitl.cli.replay import MAVLINK_MODULE
+from hybrid_sitl.io.bags import BagWriter, bag_info
+from hybrid_sitl.io.bags.metadata import COMMAND_LINE
+from hybrid_sitl.io.bags.verify import chunk_offsets
+
+INTO = ("--into", "flight_computer")
+
+
+def one_line_exit_2(argv: list[str], capsys: pytest.CaptureFixture[str], *parts: str) -> str:
+    code = main(argv)
+    _, err = capsys.readouterr()
+    assert code == 2, err
+    assert len(err.strip().splitlines()) == 1 and "Traceback" not in err, err
+    for part in parts:
+        assert part in err, err
+    return err
+
+
+def test_missing_bag(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    for extra in ((), INTO):
+        one_line_exit_2(["replay", str(tmp_path / "nope"), *extra], capsys,
+                        f"{tmp_path / 'nope'}: no such bag")
+
+
+def test_truncated_mcap(main_bag: Path, tmp_path: Path,
+                        capsys: pytest.CaptureFixture[str]) -> None:
+    bag = tmp_path / "cut"
+    shutil.copytree(main_bag, bag)
+    file = bag / f"{main_bag.name}_0.mcap"
+    data = file.read_bytes()
+    file.write_bytes(data[:len(data) // 2])
+    for extra in ((), INTO):
+        one_line_exit_2(["replay", str(bag), *extra], capsys, "unreadable MCAP summary",
+                        "hybrid-sitl bag recover")
+
+
+def test_corrupt_chunk_is_named(main_bag: Path, tmp_path: Path,
+                                capsys: pytest.CaptureFixture[str]) -> None:
+    bag = tmp_path / "bad"
+    shutil.copytree(main_bag, bag)
+    file = bag / f"{main_bag.name}_0.mcap"
+    data = bytearray(file.read_bytes())
+    offsets = chunk_offsets(bytes(data))
+    assert len(offsets) >= 3
+    (length,) = struct.unpack_from("<Q", data, offsets[2] + 1)
+    data[offsets[2] + 9 + length // 2] ^= 0xFF          # inside chunk 3's records
+    file.write_bytes(bytes(data))
+    one_line_exit_2(["replay", str(bag), *INTO], capsys,
+                    f"chunk 3 (at byte {offsets[2]}) is corrupt", str(file))
+
+
+def test_unknown_topic(main_bag: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    one_line_exit_2(["replay", str(main_bag), "--topics", "/vehicle/odom", "/no/such"],
+                    capsys, "no topic /no/such in the bag (topics: /acs/thruster_cmd")
+
+
+def test_bag_without_the_inputs_or_outputs(derived_bag: Callable[..., Path],
+                                           capsys: pytest.CaptureFixture[str]) -> None:
+    bag = derived_bag("no_imu", drop=[topics.IMU])
+    one_line_exit_2(["replay", str(bag), *INTO], capsys,
+                    "no /sensors/imu in the bag, which flight_computer subscribes to (a "
+                    "replay into flight_computer needs /sensors/imu, /sensors/baro")
+    bag = derived_bag("no_events", drop=[topics.FC_EVENTS])
+    one_line_exit_2(["replay", str(bag), *INTO], capsys,
+                    "no /fc/events in the bag to compare flight_computer's outputs with")
+
+
+def test_bag_without_messages_on_the_inputs(tmp_path: Path,
+                                            capsys: pytest.CaptureFixture[str]) -> None:
+    bag = tmp_path / "empty"
+    with BagWriter(bag, topics={t: topics.topic(t).type for t in topics.TOPICS}) as w:
+        w.write_msg(topics.CLOCK_TOPIC, 0, {"clock": 0})
+    one_line_exit_2(["replay", str(bag), *INTO], capsys, "carries no scenario")
+    one_line_exit_2(["replay", str(bag), *INTO, "--participant", "/fc"], capsys,
+                    "no message on any of flight_computer's inputs (/sensors/imu")
+
+
+def test_bag_without_its_scenario(derived_bag: Callable[..., Path], main_bag: Path,
+                                  tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    bag = derived_bag("bare", custom_data={})
+    one_line_exit_2(["replay", str(bag), *INTO], capsys,
+                    f"{bag}: the bag carries no scenario (custom_data "
+                    "hybrid_sitl/scenario_yaml); give the run's parameters with --scenario")
+    scenario = tmp_path / "scenario.yaml"
+    scenario.write_text(bag_info(main_bag).custom_data["hybrid_sitl/scenario_yaml"])
+    assert main(["replay", str(bag), *INTO, "--scenario", str(scenario)]) == 0
+    capsys.readouterr()
+
+
+def test_manual_run_is_refused(derived_bag: Callable[..., Path], main_bag: Path,
+                               capsys: pytest.CaptureFixture[str]) -> None:
+    custom = dict(bag_info(main_bag).custom_data)
+    custom[COMMAND_LINE] = "hybrid-sitl run params/phoenix_1a_flight.yaml --manual"
+    bag = derived_bag("manual", custom_data=custom)
+    one_line_exit_2(["replay", str(bag), *INTO], capsys, "flown with --manual")
+
+
+def test_acs_controller_is_not_there_yet(main_bag: Path,
+                                         capsys: pytest.CaptureFixture[str]) -> None:
+    if importlib.util.find_spec("hybrid_sitl.components.acs_controller") is not None:
+        pytest.skip("the acs_controller component exists now: test its replay instead")
+    one_line_exit_2(["replay", str(main_bag), "--into", "acs_controller"], capsys,
+                    "--into acs_controller: no component is registered for it yet "
+                    "(hybrid_sitl.components.acs_controller does not exist)")
+    one_line_exit_2(["replay", str(main_bag), "--into", "fc"], capsys,
+                    "--into fc: no such component (registered: oxidiser_feed, motor")
+    one_line_exit_2(["replay", str(main_bag), *INTO, "--component", "no_module:Fc"],
+                    capsys, "--component no_module:Fc: cannot load it (ModuleNotFoundError")
+    one_line_exit_2(["replay", str(main_bag), *INTO, "--component",
+                     "hybrid_sitl.topics:Topic"], capsys, "not a hybrid_sitl Component")
+
+
+@pytest.mark.parametrize(("assignment", "message"), [
+    ("flight_computer.recovery.main_altitude_m=-300",
+     "--set: flight_computer.recovery.main_altitude_m = -300.0: must be > 0"),
+    ("flight_computer.recovery.main_altitude_m=.nan", "main_altitude_m = nan"),
+    ("flight_computer.recovery.main_altitude_m=.inf", "main_altitude_m = inf: must be finite"),
+    ("flight_computer.recovery.main_altitude=300",
+     "--set: flight_computer.recovery.main_altitude = 300: unknown parameter (known: "),
+    ("flight_computer.recovery.main_altitude_m=high",
+     "main_altitude_m = 'high': must be a number"),
+    ("flight_computer.recovery.main_altitude_m.x=1",
+     "recovery.main_altitude_m = 4900.0: is a value, not a group"),
+    ("motor.grain.length_m=0.5", "only the parameters of flight_computer can change"),
+    ("flight_computer=3", "expected NODE.PARAM=VALUE"),
+    ("flight_computer.recovery.main_altitude_m=", "expected NODE.PARAM=VALUE"),
+])
+def test_bad_set(assignment: str, message: str, main_bag: Path,
+                 capsys: pytest.CaptureFixture[str]) -> None:
+    one_line_exit_2(["replay", str(main_bag), *INTO, "--set", assignment], capsys, message)
+
+
+@pytest.mark.parametrize(("extra", "message"), [
+    (["--set", "flight_computer.a=1"], "--set: only with --into NODE"),
+    (["--tolerance", "1"], "--tolerance: only with --into NODE"),
+    (["--rate", "-1"], "--rate -1.0: must be a finite number >= 0"),
+    (["--rate", "2000"], "--rate 2000.0: must be in [0, 1000]"),
+    (["--start", "nan"], "--start nan: must be a finite number >= 0"),
+    (["--start", "5", "--end", "1"], "--start 5.0 is after --end 1.0"),
+    (["--loop", "--participant", "p"], "--loop: not in lockstep with --participant"),
+    ([*INTO, "--start", "3"], "--start: not with --into"),
+    ([*INTO, "--topics", "/clock"], "--topics: not with --into"),
+    ([*INTO, "--rate", "1"], "--rate/--mavlink: the in-process replay runs without ROS"),
+    ([*INTO, "--participant", "/a", "--participant", "/b"], "one --participant"),
+    ([*INTO, "--participant", "/a", "--set", "flight_computer.a=1"], "are its own"),
+    ([*INTO, "--tolerance", "inf"], "--tolerance inf: must be a finite number >= 0"),
+])
+def test_bad_options(extra: list[str], message: str, main_bag: Path,
+                     capsys: pytest.CaptureFixture[str]) -> None:
+    one_line_exit_2(["replay", str(main_bag), *extra], capsys, message)
+
+
+def test_record_path_must_be_new(main_bag: Path, tmp_path: Path,
+                                 capsys: pytest.CaptureFixture[str]) -> None:
+    one_line_exit_2(["replay", str(main_bag), *INTO, "--record", str(tmp_path)], capsys,
+                    f"--record {tmp_path}: already exists")
+
+
+def test_mavlink_needs_the_bridge(main_bag: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    if importlib.util.find_spec(MAVLINK_MODULE) is not None:
+        pytest.skip("the MAVLink bridge is installed: tests/integration covers --mavlink")
+    one_line_exit_2(["replay", str(main_bag), "--mavlink", "udpout:127.0.0.1:14550"], capsys,
+                    f"--mavlink udpout:127.0.0.1:14550: the MAVLink bridge ({MAVLINK_MODULE})"
+                    " is not in this installation")
