@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import csv
 import shutil
-import struct
 import time
 from collections import defaultdict
 from pathlib import Path
@@ -18,6 +17,8 @@ from hybrid_sitl import scenario, topics
 from hybrid_sitl.cli import main
 from hybrid_sitl.io.bags import BagWriter, bag_info, read_bag, read_raw
 from hybrid_sitl.io.bags.metadata import COMMAND_LINE, ENGINE, SCENARIO_FILE, SCENARIO_YAML, SEED
+
+from cli_checks import corrupt_chunk, one_line_exit_2
 
 PHOENIX = Path(__file__).resolve().parents[3] / "params" / "phoenix_1a_flight.yaml"
 STEPS = round(20.0 / scenario.load(PHOENIX).run.step_s) + 1   # t = 0 .. 20 s
@@ -140,15 +141,6 @@ def test_two_batch_runs_give_identical_bags(flight_bag: Path, tmp_path: Path,
         {t.name: t.message_count for t in bag_info(second).topics}
 
 
-def one_line_exit_2(argv: list[str], capsys: pytest.CaptureFixture[str], *parts: str) -> str:
-    code, _, err = run_cli(argv, capsys)
-    assert code == 2, err
-    assert len(err.strip().splitlines()) == 1 and "Traceback" not in err, err
-    for part in parts:
-        assert part in err, err
-    return err
-
-
 def test_missing_bag(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     missing = tmp_path / "nope"
     for argv in (["bag", "info", str(missing)], ["bag", "verify", str(missing)],
@@ -172,21 +164,15 @@ def test_truncated_mcap(flight_bag: Path, tmp_path: Path,
 
 def test_corrupt_chunk_is_named(flight_bag: Path, tmp_path: Path,
                                 capsys: pytest.CaptureFixture[str]) -> None:
-    from hybrid_sitl.io.bags.verify import chunk_offsets
     bag = tmp_path / "bad"
     shutil.copytree(flight_bag, bag)
     file = bag / f"{flight_bag.name}_0.mcap"
-    data = bytearray(file.read_bytes())
-    offsets = chunk_offsets(bytes(data))
-    assert len(offsets) >= 3
-    (length,) = struct.unpack_from("<Q", data, offsets[1] + 1)
-    data[offsets[1] + 9 + length // 2] ^= 0xFF          # inside chunk 2's compressed records
-    file.write_bytes(bytes(data))
+    at = corrupt_chunk(file, 2)          # inside chunk 2's compressed records
     err = one_line_exit_2(["bag", "export", str(bag), "--csv", str(tmp_path / "o")], capsys,
-                          f"chunk 2 (at byte {offsets[1]}) is corrupt")
+                          f"chunk 2 (at byte {at}) is corrupt")
     assert str(file) in err
     code, out, _ = run_cli(["bag", "verify", str(bag)], capsys)
-    assert code == 1 and f"chunk 2 (at byte {offsets[1]})" in out
+    assert code == 1 and f"chunk 2 (at byte {at})" in out
 
 
 def test_unknown_topic(flight_bag: Path, tmp_path: Path,

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import importlib.util
 import shutil
-import struct
 from collections.abc import Callable
 from pathlib import Path
 
@@ -16,19 +15,10 @@ from hybrid_sitl.cli import main
 from hybrid_sitl.cli.replay import MAVLINK_MODULE
 from hybrid_sitl.io.bags import BagWriter, bag_info
 from hybrid_sitl.io.bags.metadata import COMMAND_LINE
-from hybrid_sitl.io.bags.verify import chunk_offsets
+
+from cli_checks import corrupt_chunk, one_line_exit_2
 
 INTO = ("--into", "flight_computer")
-
-
-def one_line_exit_2(argv: list[str], capsys: pytest.CaptureFixture[str], *parts: str) -> str:
-    code = main(argv)
-    _, err = capsys.readouterr()
-    assert code == 2, err
-    assert len(err.strip().splitlines()) == 1 and "Traceback" not in err, err
-    for part in parts:
-        assert part in err, err
-    return err
 
 
 def test_missing_bag(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
@@ -54,14 +44,9 @@ def test_corrupt_chunk_is_named(main_bag: Path, tmp_path: Path,
     bag = tmp_path / "bad"
     shutil.copytree(main_bag, bag)
     file = bag / f"{main_bag.name}_0.mcap"
-    data = bytearray(file.read_bytes())
-    offsets = chunk_offsets(bytes(data))
-    assert len(offsets) >= 3
-    (length,) = struct.unpack_from("<Q", data, offsets[2] + 1)
-    data[offsets[2] + 9 + length // 2] ^= 0xFF          # inside chunk 3's records
-    file.write_bytes(bytes(data))
-    one_line_exit_2(["replay", str(bag), *INTO], capsys,
-                    f"chunk 3 (at byte {offsets[2]}) is corrupt", str(file))
+    at = corrupt_chunk(file, 3)
+    one_line_exit_2(["replay", str(bag), *INTO], capsys, f"chunk 3 (at byte {at}) is corrupt",
+                    str(file))
 
 
 def test_unknown_topic(main_bag: Path, capsys: pytest.CaptureFixture[str]) -> None:
