@@ -26,6 +26,11 @@ def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
 @pytest.fixture
 def graph_env(tmp_path: Path) -> dict[str, str]:
     """Environment for one graph run: its own ROS_DOMAIN_ID and a tag to find its processes."""
+    return make_graph_env(tmp_path)
+
+
+def make_graph_env(tmp_path: Path) -> dict[str, str]:
+    """The environment of :func:`graph_env` for ``tmp_path`` (for wider-scoped fixtures)."""
     env = dict(os.environ)
     domain = 110 + (os.getpid() * 7 + next(_counter)) % 100
     env["ROS_DOMAIN_ID"] = str(domain)

@@ -1,7 +1,7 @@
 """``hybrid-sitl replay BAG``: a recorded flight back on the sim clock, or avionics re-run on it.
 
     replay BAG [--rate R] [--topics T ...] [--start S] [--end S] [--loop]
-               [--participant NAME]... [--mavlink URL]
+               [--participant NAME]... [--wait-for NAME]... [--mavlink URL]
         publish /clock and every recorded message at its recorded time, as
         ``ros2 bag play --clock`` (nodes/bag_player.py); --rate 0: as fast as the
         subscribers take it, in lockstep with the --participant nodes
@@ -53,6 +53,8 @@ def register(sub: Any) -> None:
     r.add_argument("--loop", action="store_true", help="start again at the end")
     r.add_argument("--participant", action="append", default=[], metavar="NAME",
                    help="a node that joins the replay in lockstep (StepDone per tick)")
+    r.add_argument("--wait-for", action="append", default=[], metavar="NAME",
+                   help="start once this node is up and hears /clock (no lockstep)")
     r.add_argument("--mavlink", metavar="URL",
                    help="also start the MAVLink bridge on the replayed flight")
     r.add_argument("--into", metavar="NODE",
@@ -83,6 +85,7 @@ def _check_args(args: argparse.Namespace) -> None:
     if args.start is not None and args.end is not None and args.start > args.end:
         raise ScenarioError(f"--start {args.start} is after --end {args.end}")
     args.participant = [n if n.startswith("/") else f"/{n}" for n in args.participant]
+    args.wait_for = [n if n.startswith("/") else f"/{n}" for n in args.wait_for]
     if args.into is None:
         given = [f"--{n}" for n in _INTO_ONLY if getattr(args, n) not in (None, [])]
         if given:
@@ -92,7 +95,7 @@ def _check_args(args: argparse.Namespace) -> None:
                                 "backwards for them)")
         return
     for flag, bad in (("--topics", args.topics), ("--start", args.start),
-                      ("--loop", args.loop)):
+                      ("--loop", args.loop), ("--wait-for", args.wait_for)):
         if bad:
             raise ScenarioError(f"{flag}: not with --into (the component gets its own "
                                 "inputs, from t = 0, once)")
@@ -183,7 +186,7 @@ def _replay(args: argparse.Namespace) -> int:
         "bag": str(args.path), "rate": 1.0 if args.rate is None else args.rate,
         "topics": tuple(args.topics or ()), "start_s": args.start or 0.0,
         "end_s": MAX_TIME_S if args.end is None else args.end, "loop": args.loop,
-        "participants": tuple(args.participant)}
+        "participants": tuple(args.participant), "wait_for": tuple(args.wait_for)}
     return _play(values, args.mavlink)
 
 

@@ -60,6 +60,8 @@ class PlayerParams:
     end_s: float = MAX_TIME_S                 # [s] bag time of the last (default: to the end)
     loop: bool = False                        # start again at the end (until Ctrl-C)
     participants: tuple[str, ...] = ()        # lockstep participants (full node names)
+    wait_for: tuple[str, ...] = ()            # nodes to wait for before the first message
+    #                                           (on the graph, hearing /clock), no lockstep
     collect_topics: tuple[str, ...] = ()      # participants' outputs to record
     collect_bag: str = ""                     # where they are recorded (a new bag directory)
     stall_timeout_s: float = 10.0             # [s] wall time a participant may take per tick
@@ -84,9 +86,10 @@ class PlayerParams:
                 list(self.collect_topics), "needs participants (who publishes them)")
         require(not self.collect_topics or bool(self.collect_bag), "collect_bag",
                 self.collect_bag, "must name a new bag directory for collect_topics")
-        for name in self.participants:
-            require(name.startswith("/") and len(name) > 1, "participants", name,
-                    "full node names, e.g. /my_fc")
+        for field in ("participants", "wait_for"):
+            for name in getattr(self, field):
+                require(name.startswith("/") and len(name) > 1, field, name,
+                        "full node names, e.g. /my_fc")
 
     @property
     def lockstep(self) -> bool:

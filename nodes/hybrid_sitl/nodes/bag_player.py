@@ -19,16 +19,19 @@ Subscribes (lockstep with ``participants`` only):
 Parameters (``engine.replay.PlayerParams``): ``bag`` (directory), ``rate`` [1] (1 as
 recorded, 2 twice as fast, 0 lockstep as fast as the subscribers take it), ``topics``
 [names], ``start_s`` [s], ``end_s`` [s] (bag times), ``loop`` [bool], ``participants``
-[full node names], ``collect_topics`` [names], ``collect_bag`` (new directory),
-``stall_timeout_s`` [s] wall, ``startup_timeout_s`` [s] wall.
+[full node names], ``wait_for`` [full node names], ``collect_topics`` [names],
+``collect_bag`` (new directory), ``stall_timeout_s`` [s] wall, ``startup_timeout_s`` [s]
+wall.
 
 Modes. ``rate`` > 0 without participants: each group of messages goes out when it is due
 on the wall clock. Lockstep (``rate`` 0, or participants): tick k (its ``/clock`` message)
 and the messages logged at step k go out, the readers' acknowledgements are awaited
 (``Publisher.wait_for_all_acked``), then every participant's StepDone of tick k and every
 message it counts; a ``rate`` > 0 paces the ticks as well. Before the first message the
-player waits until the subscribers already on the graph have matched (so they miss
-nothing) and, with participants, until each is on the graph and hears ``/clock``.
+player waits until the subscribers it has discovered have matched (discovery takes up to
+about a second on a loaded machine: a node started just before may miss the first
+messages) and until each of ``participants`` and ``wait_for`` is on the graph and hears
+``/clock``.
 
 Prints ``PROGRESS`` and ``END`` lines for the launcher (``engine/launcher.py``,
 ``ReplayLauncher``). Exit codes: 0 end of the bag, 2 bad parameter or bag, 3 a participant
@@ -57,7 +60,7 @@ from hybrid_sitl.params import build
 from hybrid_sitl.timebase import NS_PER_S
 
 PROGRESS_PERIOD_S = 0.5
-DISCOVERY_S = 0.5          # [s] wall: let the graph's subscribers be discovered
+DISCOVERY_S = 1.0          # [s] wall: let the graph's subscribers be discovered
 MATCH_TIMEOUT_S = 3.0      # [s] wall: longest wait for them to match our publishers
 
 
@@ -266,6 +269,7 @@ class BagPlayer(Node):
     def _startup(self, executor: Executor) -> bool:
         """Participants up and hearing /clock; subscribers on the graph matched."""
         log = self.get_logger()
+        required = self.participants | frozenset(self.params.wait_for)
         t0 = time.monotonic()
         deadline = t0 + self.params.startup_timeout_s
         next_note = t0 + 5.0
@@ -276,19 +280,19 @@ class BagPlayer(Node):
             if now - t0 < DISCOVERY_S:
                 continue
             names = {f"{ns.rstrip('/')}/{n}" for n, ns in self.get_node_names_and_namespaces()}
-            absent = sorted(self.participants - names)
-            deaf = self.clock_pub.get_subscription_count() < len(self.participants)
+            absent = sorted(required - names)
+            deaf = self.clock_pub.get_subscription_count() < len(required)
             unmatched = [t for t, pub in self.pubs.items()
                          if pub.get_subscription_count() < self.count_subscribers(t)]
             if not absent and not deaf and (not unmatched or now - t0 > MATCH_TIMEOUT_S):
                 break
             if now > deadline:
-                log.error(f"participants never came up: {', '.join(absent) or '(/clock)'}")
+                log.error(f"never came up: {', '.join(absent) or '(hearing /clock)'}")
                 self.exit_code = exit_codes.STARTUP
                 return False
             if now > next_note:
                 next_note += 5.0
-                log.info(f"waiting for participants: {', '.join(absent) or '(/clock)'}")
+                log.info(f"waiting for: {', '.join(absent) or '(hearing /clock)'}")
         if self.participants:   # let them finish matching their other endpoints
             settle = time.monotonic() + 0.5
             while time.monotonic() < settle:

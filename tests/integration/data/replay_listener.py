@@ -5,12 +5,13 @@
     replay_listener.py participant OUT.json TOPIC TYPE   lockstep participant /replay_listener
 
 It subscribes to ``/clock`` and TOPIC (TYPE ``pkg/msg/Name``, header stamp first), prints
-READY, and writes ``{"ticks": [[sim_ns, wall_s], ...], "messages": [[stamp_ns, wall_s], ...],
-"seen_at_tick": [[tick_ns, messages received so far], ...], "done_at": [[tick_ns, wall_s],
-...]}`` once nothing has arrived for 3 s (wall from time.monotonic()). As a participant it
-handles each tick after taking every message its reader holds, publishes
-``hybrid_msgs/StepDone`` stamped with the tick (and sleeps 20 ms before it on every 25th
-tick, so a player that did not wait would run ahead).
+READY, and writes ``{"ticks": [[sim_ns, published_ns, received_ns], ...], "messages":
+[[stamp_ns, received_ns], ...], "seen_at_tick": [[tick_ns, messages received so far], ...],
+"done_at": [[tick_ns, published_ns], ...]}`` once nothing has arrived for 3 s (wall times
+in ns of the system clock: DDS's source and reception timestamps, ``time.time_ns()`` for
+our StepDone). As a participant it handles each tick after taking every message its reader
+holds and publishes ``hybrid_msgs/StepDone`` stamped with the tick (sleeping 20 ms before
+it on every 25th tick, so a player that did not wait would run ahead).
 """
 
 from __future__ import annotations
@@ -40,35 +41,36 @@ class Listener(Node):
         pkg, _, name = typename.split("/")
         cls = getattr(importlib.import_module(f"{pkg}.msg"), name)
         self.mode = mode
-        self.ticks: list[tuple[int, float]] = []
-        self.messages: list[tuple[int, float]] = []
+        self.ticks: list[tuple[int, int, int]] = []
+        self.messages: list[tuple[int, int]] = []
         self.seen_at_tick: list[tuple[int, int]] = []
-        self.done_at: list[tuple[int, float]] = []
+        self.done_at: list[tuple[int, int]] = []
         self.last = time.monotonic()
         self.done_pub = self.create_publisher(StepDone, "/sim/step_done", QOS)
         self.sub = self.create_subscription(cls, topic, self.on_msg, QOS)
         self.create_subscription(Clock, "/clock", self.on_tick, QOS)   # last
 
-    def on_msg(self, msg) -> None:
+    def on_msg(self, msg, info=None) -> None:
         self.last = time.monotonic()
-        self.messages.append((ns(msg.header.stamp), self.last))
+        received = info["received_timestamp"] if info else time.time_ns()
+        self.messages.append((ns(msg.header.stamp), received))
 
-    def on_tick(self, msg: Clock) -> None:
+    def on_tick(self, msg: Clock, info) -> None:
         self.last = time.monotonic()
         t = ns(msg.clock)
-        self.ticks.append((t, self.last))
+        self.ticks.append((t, info["source_timestamp"], info["received_timestamp"]))
         if self.mode != "participant":
             return
         with self.sub.handle:   # everything the reader holds now
             while (taken := self.sub.handle.take_message(self.sub.msg_type, False)):
-                self.on_msg(taken[0])
+                self.on_msg(taken[0], taken[1])
         self.seen_at_tick.append((t, len(self.messages)))
         if len(self.ticks) % 25 == 0:
             time.sleep(0.02)
         done = StepDone(node=self.get_fully_qualified_name(), step=len(self.ticks) - 1)
         done.header.stamp = msg.clock
+        self.done_at.append((t, time.time_ns()))   # before: the next tick must come after
         self.done_pub.publish(done)
-        self.done_at.append((t, time.monotonic()))
 
 
 def main() -> None:
