@@ -154,7 +154,7 @@ def test_rate_0_lockstep_with_a_participant(storage: str, toy_bags: dict[str, Pa
 
 def test_replay_into_a_graph_bag_in_process(phoenix_bag: Path) -> None:
     plan = plan_into(phoenix_bag, "flight_computer")
-    new = run_open_loop(plan)
+    new, _ = run_open_loop(plan)
     events = [r.msg["name"] for r in new if r.topic == topics.FC_EVENTS]
     assert events[-2:] == ["IGNITION", "LAUNCH_DETECTED"]
     stored = raw_by_topic(phoenix_bag)

@@ -192,22 +192,31 @@ def _replay(args: argparse.Namespace) -> int:
 
 # -- replay into a component ---------------------------------------------------------------
 def _replay_into(args: argparse.Namespace) -> int:
+    from hybrid_sitl import topics
     from hybrid_sitl.engine import replay_into
+    from hybrid_sitl.io.bags import read_bag
 
     plan = replay_into.plan_into(args.path, args.into, component=args.component,
                                  sets=args.set, scenario=args.scenario, end_s=args.end,
                                  build=not args.participant)
+    keep = [*plan.outputs, topics.ODOM] if _has_messages(plan.info, topics.ODOM) \
+        else list(plan.outputs)
     if args.participant:
         new = _collect_from_participant(args, plan)
         if new is None:
             return exit_codes.RUN_FAILED
+        kept = [r for r in read_bag(plan.bag, keep) if r.t_ns <= plan.end_ns]
     else:
         progress = progress_printer()
-        new = replay_into.run_open_loop(plan, progress)
+        new, kept = replay_into.run_open_loop(plan, progress, keep)
         progress(None)
         if args.record is not None:
             _write(args.record, plan, new)
-    return _report(args, plan, new)
+    return _report(args, plan, new, kept)
+
+
+def _has_messages(info: Any, topic: str) -> bool:
+    return any(t.name == topic and t.message_count for t in info.topics)
 
 
 def _collect_from_participant(args: argparse.Namespace, plan: Any) -> list[Any] | None:
@@ -240,23 +249,22 @@ def _write(path: Path, plan: Any, records: list[Any]) -> None:
             w.write_msg(rec.topic, rec.t_ns, rec.msg)
 
 
-def _report(args: argparse.Namespace, plan: Any, new: list[Any]) -> int:
-    """Print the table of differences; exit 0, or 1 when an event differs."""
+def _report(args: argparse.Namespace, plan: Any, new: list[Any], kept: list[Any]) -> int:
+    """Print the table of differences of ``new`` against the recorded outputs (in ``kept``,
+    with /vehicle/odom for the true altitudes); exit 0, or 1 when an event differs."""
     from hybrid_sitl import topics
-    from hybrid_sitl.engine import replay_into
     from hybrid_sitl.engine.replay_compare import compare, format_table
-    from hybrid_sitl.io.bags import read_bag
     from hybrid_sitl.summary.flight import true_altitude_m
     from hybrid_sitl.timebase import s_to_ns
 
     tolerance_ns = plan.step_ns if args.tolerance is None else s_to_ns(args.tolerance)
-    recorded = replay_into.recorded_outputs(plan)
-    cmp = compare(recorded, new, {t: plan.types[t] for t in plan.outputs}, tolerance_ns)
+    outputs = set(plan.outputs)
+    cmp = compare([r for r in kept if r.topic in outputs], new,
+                  {t: plan.types[t] for t in plan.outputs}, tolerance_ns)
     altitude = None
-    odom = next((t for t in plan.info.topics if t.name == topics.ODOM), None)
-    if odom is not None and odom.message_count and cmp.events:
-        records = list(read_bag(plan.bag, [topics.ODOM]))
-        altitude = lambda times: true_altitude_m(records, times)  # noqa: E731
+    odom = [r for r in kept if r.topic == topics.ODOM]
+    if odom and cmp.events:
+        altitude = lambda times: true_altitude_m(odom, times)  # noqa: E731
     who = args.participant[0] if args.participant else \
         f"{plan.cls.__module__}:{plan.cls.__name__}"
     print(f"replay of {plan.bag} into {plan.node} ({who}): t = 0 .. "

@@ -41,7 +41,7 @@ from hybrid_sitl.params import ScenarioError, load_yaml, parse_value
 from hybrid_sitl.timebase import NS_PER_S, s_to_ns
 from hybrid_sitl.topics import CLOCK_TOPIC
 
-__all__ = ["IntoPlan", "parse_set", "plan_into", "recorded_outputs", "run_open_loop"]
+__all__ = ["IntoPlan", "parse_set", "plan_into", "run_open_loop"]
 
 
 @dataclass(frozen=True)
@@ -221,16 +221,20 @@ def plan_into(bag: str | Path, node: str, *, component: str | None = None,
                     types, end_ns, run.step_ns, scen, run.seed, sets, where)
 
 
-def run_open_loop(plan: IntoPlan, progress: Callable[[float], None] | None = None
-                  ) -> list[Record]:
-    """Step a fresh component from t = 0 to the plan's end on the recorded inputs; return
-    its outputs as records (log time = the step that published them)."""
+def run_open_loop(plan: IntoPlan, progress: Callable[[float], None] | None = None,
+                  keep: Iterable[str] = ()) -> tuple[list[Record], list[Record]]:
+    """Step a fresh component from t = 0 to the plan's end on the recorded inputs. Returns
+    its outputs as records (log time = the step that published them) and the bag's records
+    of ``keep`` up to the end (the recorded outputs, say), read in the same pass: reading
+    a bag costs more than stepping a flight computer."""
     step_ns = plan.step_ns
     stepper = Stepper([plan.build()])
-    wanted = frozenset(plan.outputs)
-    source = read_bag(plan.bag, plan.inputs)
+    wanted, inputs = frozenset(plan.outputs), frozenset(plan.inputs)
+    kept_topics = frozenset(keep)
+    source = read_bag(plan.bag, [*plan.inputs, *(t for t in kept_topics if t not in inputs)])
     nxt = next(source, None)
     out: list[Record] = []
+    kept: list[Record] = []
     records: list[Record] = []
     previous: dict[str, list[dict[str, Any]]] | None = None
     with gc_paused():   # the records live to the end (engine/batch.py: why)
@@ -238,11 +242,14 @@ def run_open_loop(plan: IntoPlan, progress: Callable[[float], None] | None = Non
             t_ns = step * step_ns
             current: dict[str, list[dict[str, Any]]] = {}
             while nxt is not None and nxt.t_ns <= t_ns:
-                if nxt.t_ns % step_ns:
-                    raise BagError(f"{plan.bag}: {nxt.topic} logged at {nxt.t_ns} ns, off "
-                                   f"the recorded run's {step_ns / NS_PER_S:g} s step grid "
-                                   "(is --scenario the run's?)")
-                current.setdefault(nxt.topic, []).append(nxt.msg)
+                if nxt.topic in kept_topics:
+                    kept.append(nxt)
+                if nxt.topic in inputs:
+                    if nxt.t_ns % step_ns:
+                        raise BagError(f"{plan.bag}: {nxt.topic} logged at {nxt.t_ns} ns, off "
+                                       f"the recorded run's {step_ns / NS_PER_S:g} s step "
+                                       "grid (is --scenario the run's?)")
+                    current.setdefault(nxt.topic, []).append(nxt.msg)
                 nxt = next(source, None)
             stepper.step(step, t_ns, records, previous)
             out += [r for r in records if r.topic in wanted]
@@ -250,10 +257,4 @@ def run_open_loop(plan: IntoPlan, progress: Callable[[float], None] | None = Non
             previous = current
             if progress is not None and step % 500 == 0:
                 progress(t_ns / NS_PER_S)
-    return out
-
-
-def recorded_outputs(plan: IntoPlan, topics: Iterable[str] | None = None) -> list[Record]:
-    """The bag's messages of the component's outputs up to the plan's end."""
-    wanted = list(plan.outputs if topics is None else topics)
-    return [r for r in read_bag(plan.bag, wanted) if r.t_ns <= plan.end_ns]
+    return out, kept

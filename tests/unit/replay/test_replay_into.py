@@ -54,7 +54,7 @@ def test_unchanged_flight_computer_is_bit_for_bit(storage: str, main_bag: Path,
     assert plan.inputs == (topics.IMU, topics.BARO, topics.GPS, topics.TANK_PRESSURE,
                            topics.CHAMBER_PRESSURE)
     assert plan.step_ns == 10_000_000 and plan.end_ns == 56 * 10**9
-    new = run_open_loop(plan)
+    new, _ = run_open_loop(plan)
     recorded = by_topic_raw(bag, plan.outputs)
     assert len(recorded[topics.FC_STATE]) == 5601            # one per step, t = 0 .. 56 s
     names = [r.msg["name"] for r in new if r.topic == topics.FC_EVENTS]
@@ -152,7 +152,7 @@ def test_motor_is_bit_for_bit_too(main_bag: Path) -> None:
     gives its recorded outputs (first 4 s: ignition and the start of the burn)."""
     plan = plan_into(main_bag, "motor", end_s=4.0)
     assert topics.FEED_STATE in plan.inputs and topics.MOTOR_STATE in plan.outputs
-    new = run_open_loop(plan)
+    new, _ = run_open_loop(plan)
     recorded = by_topic_raw(main_bag, plan.outputs)
     for name in plan.outputs:
         encode = cdr.encoder(plan.types[name])
