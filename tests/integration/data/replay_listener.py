@@ -3,6 +3,7 @@
 
     replay_listener.py listen OUT.json TOPIC TYPE        subscriber only
     replay_listener.py participant OUT.json TOPIC TYPE   lockstep participant /replay_listener
+    replay_listener.py fast OUT.json TOPIC TYPE          the same without the sleeps
 
 It subscribes to ``/clock`` and TOPIC (TYPE ``pkg/msg/Name``, header stamp first), prints
 READY, and writes ``{"ticks": [[sim_ns, published_ns, received_ns], ...], "messages":
@@ -59,13 +60,13 @@ class Listener(Node):
         self.last = time.monotonic()
         t = ns(msg.clock)
         self.ticks.append((t, info["source_timestamp"], info["received_timestamp"]))
-        if self.mode != "participant":
+        if self.mode not in ("participant", "fast"):
             return
         with self.sub.handle:   # everything the reader holds now
             while (taken := self.sub.handle.take_message(self.sub.msg_type, False)):
                 self.on_msg(taken[0], taken[1])
         self.seen_at_tick.append((t, len(self.messages)))
-        if len(self.ticks) % 25 == 0:
+        if self.mode == "participant" and len(self.ticks) % 25 == 0:
             time.sleep(0.02)
         done = StepDone(node=self.get_fully_qualified_name(), step=len(self.ticks) - 1)
         done.header.stamp = msg.clock
