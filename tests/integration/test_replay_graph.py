@@ -12,6 +12,8 @@
   every output message equal), and with our flight-computer node as the participant over
   DDS (every field of every message equal, the sign of zero included).
 - A chunk that fails its CRC stops the player with one line naming the chunk, exit 2.
+- A process started next to the player (the hook ``--mavlink`` uses) hears the replay and
+  is stopped with it.
 """
 
 from __future__ import annotations
@@ -203,4 +205,24 @@ def test_a_corrupt_chunk_stops_the_player(toy_bags: dict[str, Path], env: dict[s
     assert res.returncode == 2, res.stdout + res.stderr
     err = res.stderr.strip().splitlines()
     assert len(err) == 1 and f"chunk 1 (at byte {at}) is corrupt" in err[0], res.stderr
+    assert_no_orphans(env[TAG])
+
+
+def test_a_process_next_to_the_player(toy_bags: dict[str, Path], env: dict[str, str],
+                                      tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """``cli.replay.play`` with one extra process (what ``--mavlink URL`` adds): it runs on
+    the replay's /clock and is stopped (SIGINT) when the replay ends."""
+    from hybrid_sitl.cli.replay import play
+    from hybrid_sitl.engine.replay import MAX_TIME_S
+
+    for key, value in env.items():
+        monkeypatch.setenv(key, value)
+    out = tmp_path / "heard.json"
+    clock, _, _ = recorded(toy_bags["mcap"])
+    code = play({"bag": str(toy_bags["mcap"]), "rate": 0.0, "end_s": MAX_TIME_S,
+                 "wait_for": ("/replay_listener",)},
+                {"listener": [sys.executable, str(LISTENER), "listen", str(out), topics.ODOM,
+                              ODOM_TYPE]})
+    assert code == 0
+    assert [t for t, _, _ in json.loads(out.read_text())["ticks"]] == clock
     assert_no_orphans(env[TAG])

@@ -151,12 +151,18 @@ def _player_params(values: dict[str, Any]) -> Any:
     return params
 
 
-def _play(values: dict[str, Any], mavlink: str | None) -> int:
-    """Run the player (and the bridge) to the end; the outcome's exit code."""
+def sidecars(args: argparse.Namespace) -> dict[str, list[str]]:
+    """The processes started next to the player (name -> command line): the hook for tools
+    that work on the replayed flight, on its /clock."""
+    return {"mavlink_bridge": mavlink_command(args.mavlink)} if args.mavlink else {}
+
+
+def play(values: dict[str, Any], extra: dict[str, list[str]]) -> int:
+    """Run the player (``values``: its parameters) and the ``extra`` processes to the end
+    of the replay; the outcome's exit code (one line on stderr when it is not 0)."""
     from hybrid_sitl.engine.launcher import PLAYER, ReplayLauncher, ReplayRun
 
     _player_params(values)
-    extra = {"mavlink_bridge": mavlink_command(mavlink)} if mavlink else {}
     tmp = Path(tempfile.mkdtemp(prefix="hybrid_sitl_replay_"))
     errors: list[str] = []
 
@@ -187,7 +193,7 @@ def _replay(args: argparse.Namespace) -> int:
         "topics": tuple(args.topics or ()), "start_s": args.start or 0.0,
         "end_s": MAX_TIME_S if args.end is None else args.end, "loop": args.loop,
         "participants": tuple(args.participant), "wait_for": tuple(args.wait_for)}
-    return _play(values, args.mavlink)
+    return play(values, sidecars(args))
 
 
 # -- replay into a component ---------------------------------------------------------------
@@ -227,11 +233,10 @@ def _collect_from_participant(args: argparse.Namespace, plan: Any) -> list[Any] 
     tmp = Path(tempfile.mkdtemp(prefix="hybrid_sitl_into_"))
     out = args.record if args.record is not None else tmp / "outputs"
     try:
-        code = _play({"bag": str(args.path), "rate": args.rate or 0.0,
-                      "topics": plan.inputs, "start_s": 0.0,
-                      "end_s": MAX_TIME_S if args.end is None else args.end,
-                      "participants": tuple(args.participant),
-                      "collect_topics": plan.outputs, "collect_bag": str(out)}, args.mavlink)
+        code = play({"bag": str(args.path), "rate": args.rate or 0.0, "topics": plan.inputs,
+                     "start_s": 0.0, "end_s": MAX_TIME_S if args.end is None else args.end,
+                     "participants": tuple(args.participant), "collect_topics": plan.outputs,
+                     "collect_bag": str(out)}, sidecars(args))
         if code != 0:
             return None
         return list(read_bag(out))
