@@ -1,10 +1,11 @@
 #!/usr/bin/env python3
 """A plain rclpy node (nothing of hybrid_sitl) that listens to a replay.
 
-    replay_listener.py listen OUT.json TOPIC TYPE        subscriber only
-    replay_listener.py participant OUT.json TOPIC TYPE   lockstep participant /replay_listener
-    replay_listener.py fast OUT.json TOPIC TYPE          the same without the sleeps
+    replay_listener.py listen OUT.json TOPIC TYPE [NAME]        subscriber only
+    replay_listener.py participant OUT.json TOPIC TYPE [NAME]   lockstep participant
+    replay_listener.py fast OUT.json TOPIC TYPE [NAME]          the same without the sleeps
 
+NAME is the node's name (default ``replay_listener``).
 It subscribes to ``/clock`` and TOPIC (TYPE ``pkg/msg/Name``, header stamp first), prints
 READY, and writes ``{"ticks": [[sim_ns, published_ns, received_ns], ...], "messages":
 [[stamp_ns, received_ns], ...], "seen_at_tick": [[tick_ns, messages received so far], ...],
@@ -37,8 +38,8 @@ def ns(stamp) -> int:
 
 
 class Listener(Node):
-    def __init__(self, mode: str, topic: str, typename: str) -> None:
-        super().__init__("replay_listener")
+    def __init__(self, mode: str, topic: str, typename: str, name: str) -> None:
+        super().__init__(name)
         pkg, _, name = typename.split("/")
         cls = getattr(importlib.import_module(f"{pkg}.msg"), name)
         self.mode = mode
@@ -76,8 +77,9 @@ class Listener(Node):
 
 def main() -> None:
     mode, out, topic, typename = sys.argv[1:5]
+    name = sys.argv[5] if len(sys.argv) > 5 else "replay_listener"
     rclpy.init()
-    node = Listener(mode, topic, typename)
+    node = Listener(mode, topic, typename, name)
     print("READY", flush=True)
     deadline = time.monotonic() + 120.0
     try:
