@@ -1,14 +1,15 @@
 """``hybrid-sitl replay`` on the graph, and the determinism of graph bags.
 
 - Two graph runs of the toy scenario with the same seed, one recorded as MCAP and one as
-  sqlite3, hold the same serialized payloads at the same log times, topic by topic.
+  sqlite3, and a batch run hold the same serialized payloads at the same log times, topic
+  by topic.
 - A plain rclpy subscriber (``data/replay_listener.py``, nothing of hybrid_sitl) sees every
   recorded ``/clock`` tick and every recorded ``/vehicle/odom`` stamp: at ``--rate 1`` on
   time (each tick within 0.1 s of its due wall time: a loaded 2-core machine; about 10 ms
   measured; a timed replay does not wait for its readers, so 2 % may be lost), at ``--rate
   0`` in lockstep as a participant (all of them; tick k+1 is published only after its
   StepDone k, and everything logged up to step k is in its reader at tick k+1); from graph
-  bags of both storages.
+  bags of both storages and a batch bag.
 - Replay into the flight computer of a Phoenix-1A graph bag: in-process (the CDR bytes of
   every output message equal), and with our flight-computer node as the participant over
   DDS (every field of every message equal, the sign of zero included).
@@ -52,13 +53,15 @@ def env(tmp_path_factory: pytest.TempPathFactory) -> dict[str, str]:
 
 @pytest.fixture(scope="module")
 def toy_bags(env: dict[str, str], tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
-    """Two graph runs of toy.yaml (seed 7): one MCAP bag, one sqlite3 bag."""
+    """Two graph runs of toy.yaml (seed 7), one MCAP bag and one sqlite3 bag, and a batch
+    run (MCAP)."""
     base = tmp_path_factory.mktemp("toy")
     bags = {}
-    for storage in ("mcap", "sqlite3"):
-        bags[storage] = base / storage
-        res = cli(["run", str(TOY), "--record", str(bags[storage]), "--storage", storage,
-                   "--no-report"], env, timeout=120)
+    for name, extra in (("mcap", ["--storage", "mcap"]), ("sqlite3", ["--storage", "sqlite3"]),
+                        ("batch", ["--engine", "batch"])):
+        bags[name] = base / name
+        res = cli(["run", str(TOY), "--record", str(bags[name]), "--no-report", *extra], env,
+                  timeout=120)
         assert res.returncode == 0, res.stdout + res.stderr
     assert_no_orphans(env[TAG])
     return bags
@@ -83,12 +86,15 @@ def raw_by_topic(bag: Path) -> dict[str, list[tuple[int, bytes]]]:
 
 
 def test_two_graph_runs_give_identical_bags(toy_bags: dict[str, Path]) -> None:
-    a, b = raw_by_topic(toy_bags["mcap"]), raw_by_topic(toy_bags["sqlite3"])
-    assert sorted(a) == sorted(b)
+    """Graph run 1 (MCAP), graph run 2 (sqlite3) and the batch engine: the same payloads
+    at the same log times on every topic."""
+    a, b, c = (raw_by_topic(toy_bags[name]) for name in ("mcap", "sqlite3", "batch"))
+    assert sorted(a) == sorted(b) == sorted(c)
     assert {topics.CLOCK_TOPIC, topics.ODOM, topics.BARO, topics.VALVE_CMD, topics.FC_EVENTS,
             topics.STEP_DONE} <= set(a)
     for name in a:
         assert a[name] == b[name], name
+        assert a[name] == c[name], name
     assert len(a[topics.CLOCK_TOPIC]) == 201 and len(a[topics.VALVE_CMD]) >= 3
 
 
@@ -143,7 +149,7 @@ def test_rate_1_a_plain_subscriber_hears_the_flight_on_time(
         assert stamp not in received or abs(w - received[stamp]) < 0.05e9
 
 
-@pytest.mark.parametrize("storage", ["mcap", "sqlite3"])
+@pytest.mark.parametrize("storage", ["mcap", "sqlite3", "batch"])
 def test_rate_0_lockstep_with_a_participant(storage: str, toy_bags: dict[str, Path],
                                             env: dict[str, str], tmp_path: Path) -> None:
     bag = toy_bags[storage]
