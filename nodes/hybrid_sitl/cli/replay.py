@@ -179,7 +179,9 @@ def play(values: dict[str, Any], extra: dict[str, list[str]]) -> int:
         outcome = ReplayLauncher(ReplayRun(params_file, extra), log=log).execute()
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
-    if outcome.exit_code != 0:
+    if outcome.exit_code in (exit_codes.SIGINT, exit_codes.SIGTERM):
+        print(f"hybrid-sitl: replay {outcome.reason}", file=sys.stderr)   # --loop ends so
+    elif outcome.exit_code != 0:
         why = errors[-1] if errors else outcome.reason
         print(f"hybrid-sitl: replay failed: {why}", file=sys.stderr)
     return outcome.exit_code
@@ -208,9 +210,9 @@ def _replay_into(args: argparse.Namespace) -> int:
     keep = [*plan.outputs, topics.ODOM] if _has_messages(plan.info, topics.ODOM) \
         else list(plan.outputs)
     if args.participant:
-        new = _collect_from_participant(args, plan)
-        if new is None:
-            return exit_codes.RUN_FAILED
+        code, new = _collect_from_participant(args, plan)
+        if code != 0:
+            return code
         kept = [r for r in read_bag(plan.bag, keep) if r.t_ns <= plan.end_ns]
     else:
         progress = progress_printer()
@@ -225,8 +227,9 @@ def _has_messages(info: Any, topic: str) -> bool:
     return any(t.name == topic and t.message_count for t in info.topics)
 
 
-def _collect_from_participant(args: argparse.Namespace, plan: Any) -> list[Any] | None:
-    """Replay the inputs in lockstep with the participant; its outputs as records."""
+def _collect_from_participant(args: argparse.Namespace, plan: Any) -> tuple[int, list[Any]]:
+    """Replay the inputs in lockstep with the participant: the player's exit code and the
+    participant's outputs as records."""
     from hybrid_sitl.engine.replay import MAX_TIME_S
     from hybrid_sitl.io.bags import read_bag
 
@@ -237,9 +240,7 @@ def _collect_from_participant(args: argparse.Namespace, plan: Any) -> list[Any] 
                      "start_s": 0.0, "end_s": MAX_TIME_S if args.end is None else args.end,
                      "participants": tuple(args.participant), "collect_topics": plan.outputs,
                      "collect_bag": str(out)}, sidecars(args))
-        if code != 0:
-            return None
-        return list(read_bag(out))
+        return code, (list(read_bag(out)) if code == 0 else [])
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
 
