@@ -148,6 +148,14 @@ def _check_topics(info: BagInfo, node: str, inputs: Iterable[str],
     return {t: recorded[t].type for t in (*inputs, *outputs)}
 
 
+def _tick_ns(info: BagInfo) -> int | None:
+    """The spacing of the bag's first two /clock ticks (None: fewer than two)."""
+    if not any(t.name == CLOCK_TOPIC and t.message_count > 1 for t in info.topics):
+        return None
+    first = [r.t_ns for _, r in zip(range(2), read_bag(info.path, [CLOCK_TOPIC]), strict=False)]
+    return first[1] - first[0] if len(first) == 2 else None
+
+
 def _clock_step_ns(info: BagInfo, scenario: Path | None) -> int:
     """The recorded run's step: its scenario's ``step_s``, else the bag's /clock spacing."""
     if scenario is not None or info.custom_data.get(SCENARIO_YAML):
@@ -156,13 +164,11 @@ def _clock_step_ns(info: BagInfo, scenario: Path | None) -> int:
             return build_run(scen)[0].step_ns
         except ParameterError as exc:
             raise ScenarioError(f"{where}: {exc}") from None
-    has_clock = any(t.name == CLOCK_TOPIC for t in info.topics)
-    ticks = [r.t_ns for _, r in zip(range(2), read_bag(info.path, [CLOCK_TOPIC]),
-                                    strict=False)] if has_clock else []
-    if len(ticks) < 2:
+    tick = _tick_ns(info)
+    if tick is None:
         raise ScenarioError(f"{info.path}: the step of the recorded run is not known (no "
                             "scenario, fewer than two /clock ticks); give --scenario FILE")
-    return ticks[1] - ticks[0]
+    return tick
 
 
 def plan_into(bag: str | Path, node: str, *, component: str | None = None,
@@ -217,6 +223,10 @@ def plan_into(bag: str | Path, node: str, *, component: str | None = None,
                                 for p in set_params) else where
         raise ScenarioError(f"{origin}: {node}.{exc}") from None
     types = _check_topics(info, node, cls.subscribes, cls.publishes)
+    tick = _tick_ns(info)
+    if tick is not None and tick != run.step_ns:
+        raise ScenarioError(f"{where}: step_s = {run.step_s:g} s, but the bag's /clock ticks "
+                            f"every {tick / NS_PER_S:g} s (is it the run's scenario?)")
     return IntoPlan(Path(bag), info, node, cls, tuple(cls.subscribes), tuple(cls.publishes),
                     types, end_ns, run.step_ns, scen, run.seed, sets, where)
 

@@ -87,6 +87,16 @@ def test_bag_without_its_scenario(derived_bag: Callable[..., Path], main_bag: Pa
     capsys.readouterr()
 
 
+def test_scenario_of_another_step(main_bag: Path, tmp_path: Path,
+                                  capsys: pytest.CaptureFixture[str]) -> None:
+    text = bag_info(main_bag).custom_data["hybrid_sitl/scenario_yaml"]
+    assert "    step_s: 0.01\n" in text
+    scenario = tmp_path / "fast_bus.yaml"
+    scenario.write_text(text.replace("    step_s: 0.01\n", "    step_s: 0.005\n", 1))
+    one_line_exit_2(["replay", str(main_bag), *INTO, "--scenario", str(scenario)], capsys,
+                    f"{scenario}: step_s = 0.005 s, but the bag's /clock ticks every 0.01 s")
+
+
 def test_manual_run_is_refused(derived_bag: Callable[..., Path], main_bag: Path,
                                capsys: pytest.CaptureFixture[str]) -> None:
     custom = dict(bag_info(main_bag).custom_data)
