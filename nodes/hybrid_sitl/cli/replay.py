@@ -261,7 +261,7 @@ def _report(args: argparse.Namespace, plan: Any, new: list[Any], kept: list[Any]
     from hybrid_sitl import topics
     from hybrid_sitl.engine.replay_compare import compare, format_table
     from hybrid_sitl.summary.flight import true_altitude_m
-    from hybrid_sitl.timebase import s_to_ns
+    from hybrid_sitl.timebase import ns_to_s, s_to_ns
 
     tolerance_ns = plan.step_ns if args.tolerance is None else s_to_ns(args.tolerance)
     outputs = set(plan.outputs)
@@ -274,7 +274,7 @@ def _report(args: argparse.Namespace, plan: Any, new: list[Any], kept: list[Any]
     who = args.participant[0] if args.participant else \
         f"{plan.cls.__module__}:{plan.cls.__name__}"
     print(f"replay of {plan.bag} into {plan.node} ({who}): t = 0 .. "
-          f"{plan.end_ns / 1e9:.3f} s, step {plan.step_ns / 1e9:g} s")
+          f"{ns_to_s(plan.end_ns):.3f} s, step {ns_to_s(plan.step_ns):g} s")
     for change in plan.changes:
         print(f"changed: {change}")
     print(format_table(cmp, altitude))
