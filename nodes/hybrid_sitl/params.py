@@ -48,13 +48,15 @@ class ScenarioError(Exception):
     """A scenario file is missing, unparsable or has a bad parameter. One line, exit 2."""
 
 
-def read_yaml(path: Path, kind: str = "scenario") -> tuple[str, Any]:
+def read_yaml(path: Path, kind: str = "scenario", text: str | None = None) -> tuple[str, Any]:
     """(text, parsed YAML 1.2) of a ``kind`` file; one-line ScenarioError if it cannot be
-    read or parsed."""
-    try:
-        text = path.read_text()
-    except OSError as exc:
-        raise ScenarioError(f"{path}: cannot read {kind} file ({exc.strerror})") from None
+    read or parsed. ``text``: its content when it does not come from the file (a bag's
+    stored scenario); ``path`` then only names it in errors."""
+    if text is None:
+        try:
+            text = path.read_text()
+        except OSError as exc:
+            raise ScenarioError(f"{path}: cannot read {kind} file ({exc.strerror})") from None
     try:
         return text, yaml.load(text, Loader=_Loader)  # noqa: S506 - a SafeLoader subclass
     except yaml.YAMLError as exc:
@@ -63,9 +65,10 @@ def read_yaml(path: Path, kind: str = "scenario") -> tuple[str, Any]:
         raise ScenarioError(f"{path}: not valid YAML{where}") from None
 
 
-def load_yaml(path: Path) -> dict[str, Any]:
-    """Read a ROS 2 parameter file: ``{node: {ros__parameters: {...}}}``."""
-    _, data = read_yaml(path)
+def load_yaml(path: Path, text: str | None = None) -> dict[str, Any]:
+    """Read a ROS 2 parameter file: ``{node: {ros__parameters: {...}}}``; ``text``: its
+    content when it does not come from the file (a bag's stored scenario)."""
+    _, data = read_yaml(path, text=text)
     if not isinstance(data, dict):
         raise ScenarioError(f"{path}: expected a mapping of node names to ros__parameters")
     out: dict[str, Any] = {}
@@ -77,6 +80,15 @@ def load_yaml(path: Path) -> dict[str, Any]:
             raise ScenarioError(f"{path}: {node}.ros__parameters must be a mapping")
         out[str(node).lstrip("/") if node != ALL_NODES else ALL_NODES] = unflatten(params)
     return out
+
+
+def parse_value(text: str) -> Any:
+    """One parameter value written as in a scenario file (``300``, ``6.5e6``, ``true``,
+    ``[1, 2]``, ``flight``), read as the scenario files are read."""
+    try:
+        return yaml.load(text, Loader=_Loader)  # noqa: S506 - a SafeLoader subclass
+    except yaml.YAMLError:
+        raise ScenarioError(f"{text!r}: not a YAML value") from None
 
 
 def unflatten(params: Mapping[str, Any]) -> dict[str, Any]:
