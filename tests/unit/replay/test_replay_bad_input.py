@@ -4,6 +4,7 @@ started (no ROS process: these run before the player would)."""
 from __future__ import annotations
 
 import importlib.util
+import re
 import shutil
 from collections.abc import Callable
 from pathlib import Path
@@ -90,11 +91,13 @@ def test_bag_without_its_scenario(derived_bag: Callable[..., Path], main_bag: Pa
 def test_scenario_of_another_step(main_bag: Path, tmp_path: Path,
                                   capsys: pytest.CaptureFixture[str]) -> None:
     text = bag_info(main_bag).custom_data["hybrid_sitl/scenario_yaml"]
-    assert "    step_s: 0.01\n" in text
+    bus = re.search(r"\n    step_s: ([0-9.]+)", text)
+    assert bus is not None and float(bus.group(1)) != 0.005
     scenario = tmp_path / "fast_bus.yaml"
-    scenario.write_text(text.replace("    step_s: 0.01\n", "    step_s: 0.005\n", 1))
+    scenario.write_text(text.replace(bus.group(0), "\n    step_s: 0.005", 1))
     one_line_exit_2(["replay", str(main_bag), *INTO, "--scenario", str(scenario)], capsys,
-                    f"{scenario}: step_s = 0.005 s, but the bag's /clock ticks every 0.01 s")
+                    f"{scenario}: step_s = 0.005 s, but the bag's /clock ticks every "
+                    f"{float(bus.group(1)):g} s")
 
 
 def test_manual_run_is_refused(derived_bag: Callable[..., Path], main_bag: Path,

@@ -19,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import RECORDED_MAIN_M
+from conftest import PHOENIX, RECORDED_MAIN_M
 
 from hybrid_sitl import topics
 from hybrid_sitl.cli import main
@@ -28,6 +28,8 @@ from hybrid_sitl.components.flight_phases import Phase
 from hybrid_sitl.engine.replay_into import plan_into, run_open_loop
 from hybrid_sitl.io import cdr
 from hybrid_sitl.io.bags import read_bag, read_raw
+from hybrid_sitl.params import load_yaml
+from hybrid_sitl.timebase import s_to_ns
 
 NEW_MAIN_M = 5000.0
 SET_MAIN = f"flight_computer.recovery.main_altitude_m={NEW_MAIN_M}"
@@ -38,6 +40,10 @@ def run_cli(argv: list[str], capsys: pytest.CaptureFixture[str]) -> tuple[int, s
     out, err = capsys.readouterr()
     return code, out, err
 
+
+# the recorded flight's bus (the shipped scenario's step_s) and its steps to 56 s
+BUS_NS = s_to_ns(load_yaml(PHOENIX)["/**"]["step_s"])
+STEPS = 56 * 10**9 // BUS_NS + 1
 
 def by_topic_raw(bag: Path, names: tuple[str, ...]) -> dict[str, list[tuple[int, bytes]]]:
     out: dict[str, list[tuple[int, bytes]]] = {n: [] for n in names}
@@ -53,10 +59,10 @@ def test_unchanged_flight_computer_is_bit_for_bit(storage: str, main_bag: Path,
     plan = plan_into(bag, "flight_computer")
     assert plan.inputs == (topics.IMU, topics.BARO, topics.GPS, topics.TANK_PRESSURE,
                            topics.CHAMBER_PRESSURE)
-    assert plan.step_ns == 10_000_000 and plan.end_ns == 56 * 10**9
+    assert plan.step_ns == BUS_NS and plan.end_ns == 56 * 10**9
     new, _ = run_open_loop(plan)
     recorded = by_topic_raw(bag, plan.outputs)
-    assert len(recorded[topics.FC_STATE]) == 5601            # one per step, t = 0 .. 56 s
+    assert len(recorded[topics.FC_STATE]) == STEPS            # one per step, t = 0 .. 56 s
     names = [r.msg["name"] for r in new if r.topic == topics.FC_EVENTS]
     assert names[-3:] == ["APOGEE", "DROGUE_DEPLOYED", "MAIN_DEPLOYED"]
     for name in plan.outputs:
@@ -71,7 +77,8 @@ def test_unchanged_flight_computer_table(main_bag: Path, tmp_path: Path,
                             "--json", str(tmp_path / "cmp.json")], capsys)
     assert code == 0, out
     assert "result: identical: every event at its recorded time" in out
-    assert "/fc/state: 5601 messages recorded, 5601 new, 5601 compared: identical" in out
+    assert (f"/fc/state: {STEPS} messages recorded, {STEPS} new, {STEPS} compared: "
+            "identical") in out
     cmp = json.loads((tmp_path / "cmp.json").read_text())
     assert cmp["identical"] and cmp["ok"] and len(cmp["events"]) == 10
     assert all(e["status"] == "same" and e["difference_s"] == 0.0 for e in cmp["events"])
@@ -104,7 +111,7 @@ def test_changed_main_altitude_is_reported(main_bag: Path, tmp_path: Path,
     recorded_main = expected_main_time_ns(main_bag, RECORDED_MAIN_M)
     [stamp] = [r.msg["header"]["stamp"] for r in read_bag(main_bag, [topics.FC_EVENTS])
                if r.msg["name"] == "MAIN_DEPLOYED"]
-    assert stamp == recorded_main == 53_830_000_000        # the rule reproduces the record
+    assert stamp == recorded_main                           # the rule reproduces the record
     expected = expected_main_time_ns(main_bag, NEW_MAIN_M)
     assert abs(true_altitude_m(main_bag, expected) - NEW_MAIN_M) < 40.0
     out_bag = tmp_path / "new"
@@ -117,33 +124,41 @@ def test_changed_main_altitude_is_reported(main_bag: Path, tmp_path: Path,
     assert [e["name"] for e in moved] == ["MAIN_DEPLOYED"]
     assert moved[0]["status"] == "moved"
     assert moved[0]["new_s"] == expected / 1e9
-    assert moved[0]["difference_s"] == (expected - recorded_main) / 1e9   # -3.15 s
+    assert moved[0]["difference_s"] == (expected - recorded_main) / 1e9
     assert f"changed: {SET_MAIN}" in out
     row = next(line for line in out.splitlines() if line.strip().startswith("MAIN_DEPLOYED"))
-    assert row.split()[:4] == ["MAIN_DEPLOYED", "53.830", f"{expected / 1e9:.3f}",
+    assert row.split()[:4] == ["MAIN_DEPLOYED", f"{recorded_main / 1e9:.3f}",
+                               f"{expected / 1e9:.3f}",
                                f"{(expected - recorded_main) / 1e9:.3f}"]
     assert row.endswith("MOVED")
-    assert "result: 1 event(s) differ by more than the tolerance (0.01 s): MAIN_DEPLOYED " \
+    assert f"result: 1 event(s) differ by more than the tolerance ({BUS_NS / 1e9:g} s): " \
+           "MAIN_DEPLOYED " \
            f"moved {(expected - recorded_main) / 1e9:+.3f} s" in out
     [state] = [s for s in cmp["streams"] if s["topic"] == topics.FC_STATE]
     fields = {f["field"]: f for f in state["fields"]}
     assert sorted(fields) == ["main_deployed", "phase", "track_phase"]
     assert fields["phase"]["at_s"] == expected / 1e9
     assert (fields["phase"]["recorded"], fields["phase"]["new"]) == (Phase.DROGUE, Phase.MAIN)
-    assert fields["main_deployed"]["differing"] == (recorded_main - expected) // 10**7
+    assert fields["main_deployed"]["differing"] == (recorded_main - expected) // BUS_NS
     new_events = {r.msg["name"]: r.t_ns for r in read_bag(out_bag, [topics.FC_EVENTS])}
     assert new_events["MAIN_DEPLOYED"] == expected
 
 
-@pytest.mark.parametrize(("tolerance", "code"), [("3.2", 0), ("3.1", 1)])
-def test_tolerance(tolerance: str, code: int, main_bag: Path,
+@pytest.mark.parametrize(("margin_s", "code"), [(0.05, 0), (-0.05, 1)])
+def test_tolerance(margin_s: float, code: int, main_bag: Path,
                    capsys: pytest.CaptureFixture[str]) -> None:
-    """MAIN_DEPLOYED moves 3.15 s: within a 3.2 s tolerance, not within 3.1 s."""
+    """MAIN_DEPLOYED moves by |d| (the rule on the recorded estimate): within a tolerance of
+    |d| + 0.05 s, not within |d| - 0.05 s."""
+    move_s = abs(expected_main_time_ns(main_bag, NEW_MAIN_M)
+                 - expected_main_time_ns(main_bag, RECORDED_MAIN_M)) / 1e9
+    assert move_s > 0.1
+    tolerance = f"{move_s + margin_s:.3f}"
     got, out, _ = run_cli(["replay", str(main_bag), "--into", "flight_computer", "--set",
                            SET_MAIN, "--tolerance", tolerance], capsys)
     assert got == code, out
     if code == 0:
-        assert "result: no event differs by more than the tolerance (3.2 s)" in out
+        assert f"result: no event differs by more than the tolerance ({float(tolerance):g} s)" \
+            in out
         assert "WITHIN" in out
 
 
@@ -166,7 +181,7 @@ def test_user_component_class(main_bag: Path, tmp_path: Path,
                               capsys: pytest.CaptureFixture[str]) -> None:
     """--component brings another class; its events are judged the same way."""
     scenario = tmp_path / "user.yaml"
-    scenario.write_text("/**:\n  ros__parameters:\n    step_s: 0.01\n"
+    scenario.write_text(f"/**:\n  ros__parameters:\n    step_s: {BUS_NS / 1e9:g}\n"
                         "flight_computer:\n  ros__parameters:\n    apogee_drop_m: 20.0\n")
     code, out, _ = run_cli(["replay", str(main_bag), "--into", "flight_computer",
                             "--component", "user_fc:BaroApogeeFc", "--scenario",
