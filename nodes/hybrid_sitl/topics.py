@@ -27,6 +27,13 @@ CLOCK: Kind = "clock"
 CONTROL: Kind = "control"
 
 
+# History depth (KEEP_LAST, RELIABLE, VOLATILE) per kind: every message a consumer can hold
+# unconsumed (at most two steps of one topic, sensors at up to 10 samples per step; the
+# lockstep bookkeeping of many participants). nodes/qos.py builds the rclpy profiles from it
+# and the recorders record it as each topic's offered QoS.
+QOS_DEPTH: dict[str, int] = {"per_step": 100, "sporadic": 100, "clock": 10, "control": 1000}
+
+
 @dataclass(frozen=True, slots=True)
 class Topic:
     """One entry of the topic contract."""

@@ -6,15 +6,17 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 
 from hybrid_sitl import topics
 
-# Depth covers every message a consumer can hold unconsumed: at most two steps of one topic
-# (the step being computed and the next), sensors at up to 10 samples per step.
-DATA = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100,
-                  reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
-CLOCK = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
-                   reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
-CONTROL = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
-                     reliability=ReliabilityPolicy.RELIABLE,
-                     durability=DurabilityPolicy.VOLATILE)
+
+def _profile(kind: str) -> QoSProfile:
+    return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=topics.QOS_DEPTH[kind],
+                      reliability=ReliabilityPolicy.RELIABLE,
+                      durability=DurabilityPolicy.VOLATILE)
+
+
+# Depths: topics.QOS_DEPTH (also what the recorders record as each topic's offered QoS).
+DATA = _profile(topics.PER_STEP)
+CLOCK = _profile(topics.CLOCK)
+CONTROL = _profile(topics.CONTROL)
 
 
 def for_topic(name: str) -> QoSProfile:

@@ -8,6 +8,7 @@ import shutil
 from pathlib import Path
 
 import pytest
+from bag_recording import record_flight
 
 from hybrid_sitl.messages import TypeLibrary, default_library
 
@@ -60,16 +61,6 @@ std_msgs/Header header
 float64[] angle_error_rad      # [rad] attitude error per axis
 float64[] rate_error_rad_s     # [rad/s] rate error per axis
 """
-REPO = Path(__file__).resolve().parents[3]
-FLIGHT_ARGS = ("--engine", "batch", "--t-end", "20", "--seed", "3", "--no-report")
-
-
-def record_flight(bag: Path, *extra: str) -> int:
-    """``hybrid-sitl run params/phoenix_1a_flight.yaml`` (batch, 20 s) into ``bag``."""
-    from hybrid_sitl.cli import main
-    return main(["run", str(REPO / "params" / "phoenix_1a_flight.yaml"), *FLIGHT_ARGS,
-                 "--record", str(bag), *extra])
-
 
 @pytest.fixture(scope="session")
 def flight_bag(tmp_path_factory: pytest.TempPathFactory) -> Path:

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 import yaml
-from conftest import record_flight
+from bag_recording import record_flight
 
 from hybrid_sitl import scenario, topics
 from hybrid_sitl.cli import main

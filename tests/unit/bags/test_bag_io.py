@@ -31,6 +31,9 @@ from hybrid_sitl.io.bags import (
 )
 from hybrid_sitl.io.bags.definitions import definition
 from hybrid_sitl.models.errors import ParameterError
+from hybrid_sitl.topics import QOS_DEPTH
+from hybrid_sitl.topics import TOPICS as CONTRACT
+from hybrid_sitl.topics import topic as topic_entry
 
 STORAGES = ("mcap", "sqlite3")
 STEP_NS = 5_000_000
@@ -205,7 +208,10 @@ def test_metadata_yaml(bag, storage: str, library) -> None:
         assert tm["type"] == TOPICS[topic] and tm["serialization_format"] == "cdr"
         assert tm["type_description_hash"] == definition(library, TOPICS[topic]).type_hash
         [qos] = tm["offered_qos_profiles"]
-        assert (qos["reliability"], qos["history"], qos["depth"]) == ("reliable", "keep_last", 10)
+        # the QoS our nodes offer on the topic (hybrid_sitl.topics.QOS_DEPTH by its kind)
+        depth = QOS_DEPTH[topic_entry(topic).kind] if topic in CONTRACT else 10
+        assert (qos["reliability"], qos["history"], qos["depth"]) == ("reliable", "keep_last",
+                                                                       depth)
 
 
 def test_mcap_channels_carry_rosbag2_metadata(tmp_path: Path, library) -> None:
@@ -223,7 +229,8 @@ def test_mcap_channels_carry_rosbag2_metadata(tmp_path: Path, library) -> None:
         assert schemas[ch.schema_id].data.decode() == definition(library, TOPICS[ch.topic]).text
         assert ch.metadata["topic_type_hash"] == definition(library, TOPICS[ch.topic]).type_hash
         [qos] = yaml.safe_load(ch.metadata["offered_qos_profiles"])
-        want = ("best_effort", 5) if ch.topic == "/sensors/imu" else ("reliable", 10)
+        want = ("best_effort", 5) if ch.topic == "/sensors/imu" else (
+            "reliable", QOS_DEPTH[topic_entry(ch.topic).kind] if ch.topic in CONTRACT else 10)
         assert (qos["reliability"], qos["depth"]) == want
     assert summary.statistics.message_count == len(msgs)
 

@@ -19,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import PHOENIX, RECORDED_MAIN_M
+from replay_bags import PHOENIX, RECORDED_MAIN_M
 
 from hybrid_sitl import topics
 from hybrid_sitl.cli import main

@@ -29,6 +29,7 @@ from pathlib import Path
 from types import FrameType, TracebackType
 from typing import Any, Literal, Self
 
+from hybrid_sitl import topics
 from hybrid_sitl.io import cdr
 from hybrid_sitl.io.bags.definitions import definition
 from hybrid_sitl.io.bags.errors import BagError
@@ -51,6 +52,13 @@ from hybrid_sitl.models.errors import require, require_positive
 __all__ = ["BagWriter", "finalise_on_signals", "qos_yaml"]
 
 Storage = Literal["mcap", "sqlite3"]
+
+
+def contract_qos(topic: str) -> QosProfile:
+    """The QoS our nodes offer on ``topic`` (``hybrid_sitl.topics.QOS_DEPTH``: reliable,
+    volatile, keep last N by the topic's lockstep kind); rosbag2's default for others."""
+    entry = topics.TOPICS.get(topic)
+    return QosProfile(depth=topics.QOS_DEPTH[entry.kind]) if entry else QosProfile()
 
 
 def qos_yaml(profiles: Iterable[QosProfile]) -> str:
@@ -134,7 +142,7 @@ class BagWriter:
                                    f"{self._topics[name].type}, not {type_name}")
                 return
             mdef = definition(self.library, type_name)
-            profile = qos or self._qos.get(name) or QosProfile()
+            profile = qos or self._qos.get(name) or contract_qos(name)
             if isinstance(self._sink, McapSink):
                 channel = self._sink.channel(name, self._sink.schema(mdef.type_name, mdef.text), {
                     "offered_qos_profiles": qos_yaml([profile]),
