@@ -31,6 +31,14 @@ def header(t_ns: int, frame_id: str = "") -> dict[str, Any]:
     return {"stamp": int(t_ns), "frame_id": frame_id}
 
 
+def fluid_pressure(stamp_ns: int, pressure_pa: float, variance_pa2: float, frame_id: str
+                   ) -> Msg:
+    """A sensor_msgs/FluidPressure dict: one pressure reading [Pa] stamped at its sample
+    time (barometer, tank and chamber transducers)."""
+    return {"header": {"stamp": stamp_ns, "frame_id": frame_id},
+            "fluid_pressure": float(pressure_pa), "variance": float(variance_pa2)}
+
+
 def latest(inputs: Inputs, topic: str) -> Msg | None:
     """The last message on ``topic`` this step, or None if none arrived."""
     msgs = inputs.get(topic, ())

@@ -20,9 +20,11 @@ Publishes
   with ``oxidiser_drawn_kg`` / ``helium_drawn_kg`` [kg], what the feed must remove.
 - ``/acs/thruster_state`` (hybrid_msgs/ThrusterState) every step (empty arrays with no
   thrusters).
-- ``/sensors/chamber_pressure`` (sensor_msgs/FluidPressure, frame ``chamber``) at
-  ``chamber_pressure_sensor.rate_hz``: models/pressure_transducer.py (second-order lag,
-  bias, seeded Gaussian noise ``noise_std_pa``).
+- ``/sensors/chamber_pressure`` (sensor_msgs/FluidPressure [Pa], frame ``chamber``) at
+  ``chamber_pressure_sensor.rate_hz`` on the schedule every sensor uses (models/sampling.py:
+  each sample stamped at its own time, several a step when the rate is above the bus
+  rate): models/pressure_transducer.py (second-order lag, bias, seeded Gaussian noise
+  ``noise_std_pa``) on the chamber pressure interpolated between the motor's substeps.
 Parameters (``Motor.Params``)
 - ``mode``: ``chamber`` (physics) or ``thrust_curve`` (``thrust_curve.file`` .eng/.csv; no
   oxidiser model: it draws nothing and the feed, if any, computes its own flow).
@@ -51,7 +53,14 @@ from pathlib import Path
 from typing import Any, ClassVar, Literal
 
 from hybrid_sitl import topics
-from hybrid_sitl.components.base import Component, Inputs, Outputs, component_rng, header
+from hybrid_sitl.components.base import (
+    Component,
+    Inputs,
+    Outputs,
+    component_rng,
+    fluid_pressure,
+    header,
+)
 from hybrid_sitl.components.feed_link import OutletReader
 from hybrid_sitl.models import acs_thruster as acs
 from hybrid_sitl.models import chamber as chamber_model
@@ -220,11 +229,11 @@ class Motor(Component):
         self._ignition_t_s: float | None = None
         self._sensor_rng = component_rng(self.seed, "motor.chamber_pressure")
         self._acs_rng = component_rng(self.seed, "motor.acs")
-        self._next_sample_s = 0.0
-        sp = p.chamber_pressure_sensor
-        self._sensor = pt.initial_state(p.default_ambient_pressure_pa)
-        self._sample_period_s = 1.0 / sp.rate_hz
-        self._sample_variance_pa2 = float(sp.noise_std_pa ** 2)
+        self._sensor = pt.PressureTransducer(p.chamber_pressure_sensor, self._sensor_rng,
+                                             p.default_ambient_pressure_pa)
+        # (time [s], chamber pressure [Pa]) at the start and each substep end of a step: the
+        # transducer's true pressure at its sample times
+        self._trace: list[tuple[float, float]] = []
         self._thrusters = [acs.ThrusterState() for _ in range(p.acs.count)]
         self._burnt_through = False
         self._was_lit = False
@@ -243,6 +252,7 @@ class Motor(Component):
     def step(self, t_ns: int, inputs: Inputs) -> Outputs:
         t_s = ns_to_s(t_ns)
         dt = t_s - self._t_s
+        self._trace = [(self._t_s, self.chamber_pressure_pa())]   # before the new inputs
         env = inputs.get(topics.ENVIRONMENT)           # the latest message of each topic
         if env:
             self._ambient_pa = float(env[-1]["ambient_pressure_pa"])
@@ -265,15 +275,30 @@ class Motor(Component):
                 self._advance_chamber(dt)
             else:
                 self._advance_curve(dt)
-            self._sensor = pt.advance(self._sensor, self.chamber_pressure_pa(), dt,
-                                      self.params.chamber_pressure_sensor)
+        if self._trace[-1][0] < t_s:
+            self._trace.append((t_s, self.chamber_pressure_pa()))
         self._t_s = t_s
         motor_msg = self._chamber_msg(t_ns) if self._curve is None else self._curve_msg(t_ns)
         out: Outputs = {topics.MOTOR_STATE: [motor_msg],
                         topics.THRUSTER_STATE: [self._thruster_msg(t_ns)]}
-        if t_s + 1e-12 >= self._next_sample_s:
-            out[topics.CHAMBER_PRESSURE] = [self._sample(t_ns, t_s)]
+        samples = self._sensor.samples(t_ns, self._pressure_at)
+        if samples:
+            variance = self._sensor.variance_pa2
+            out[topics.CHAMBER_PRESSURE] = [fluid_pressure(stamp, value, variance, "chamber")
+                                            for stamp, value in samples]
         return out
+
+    def _pressure_at(self, t_ns: int) -> float:
+        """The true chamber pressure [Pa] at ``t_ns`` within the step just computed, linear
+        between its substeps (``_trace``)."""
+        t = ns_to_s(t_ns)
+        trace = self._trace
+        if t >= trace[-1][0]:
+            return trace[-1][1]
+        for (t0, p0), (t1, p1) in zip(trace, trace[1:], strict=False):
+            if t <= t1:
+                return p0 if t1 <= t0 else p0 + (p1 - p0) * (t - t0) / (t1 - t0)
+        return trace[-1][1]
 
     def _advance_chamber(self, dt: float) -> None:
         p: MotorParams = self.params
@@ -342,6 +367,7 @@ class Motor(Component):
             self._ignition = ign.advance(self._ignition, drawn / hh, can_burn, hh, p.ignition)
             self._valve_pos = valve_model.slew(pos, cmd, hh, valve)
             remaining -= hh
+            self._trace.append((self._t_s + dt - remaining, self._chamber.pressure_pa))
         self._ox_flow = self._valve_pos * u.n2o_mass_fraction * upstream_mass_flow(
             u, self._chamber.pressure_pa, 1.0)[0]
 
@@ -515,16 +541,6 @@ class Motor(Component):
                            regression_rate_m_s=float(last.regression_rate_m_s))
         return msg
 
-    def _sample(self, t_ns: int, t_s: float) -> dict[str, Any]:
-        """One chamber pressure transducer reading (models/pressure_transducer.py: lagged
-        pressure + bias + seeded noise, ``pt.reading``), due at ``t_s``; the next is due one
-        sample period later."""
-        value = float(pt.reading(self._sensor, self.params.chamber_pressure_sensor,
-                                 self._sensor_rng))
-        while self._next_sample_s <= t_s + 1e-12:
-            self._next_sample_s += self._sample_period_s
-        return {"header": header(t_ns, "chamber"), "fluid_pressure": value,
-                "variance": self._sample_variance_pa2}
 
 
 

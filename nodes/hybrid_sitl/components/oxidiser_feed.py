@@ -48,7 +48,15 @@ from dataclasses import dataclass, field, replace
 from typing import Any, ClassVar
 
 from hybrid_sitl import topics
-from hybrid_sitl.components.base import Component, Inputs, Outputs, component_rng, header, latest
+from hybrid_sitl.components.base import (
+    Component,
+    Inputs,
+    Outputs,
+    component_rng,
+    fluid_pressure,
+    header,
+    latest,
+)
 from hybrid_sitl.components.feed_link import outlet_fields, read_draw
 from hybrid_sitl.models import feed_system as fs
 from hybrid_sitl.models import pressure_transducer as pt
@@ -58,7 +66,7 @@ from hybrid_sitl.models.flow_methods import FlowMethodParams, Method
 from hybrid_sitl.models.injector import InjectorParams, orifice_diameter_m, size_injector_area
 from hybrid_sitl.models.tank_common import TankParams
 from hybrid_sitl.models.valve import ValveParams, command_position
-from hybrid_sitl.timebase import NS_PER_S, ns_to_s
+from hybrid_sitl.timebase import ns_to_s
 
 __all__ = ["InjectorSizing", "OxidiserFeed", "OxidiserFeedParams", "feed_params",
            "feed_state_msg"]
@@ -213,9 +221,8 @@ class OxidiserFeed(Component):
         self.t_ns: int | None = None
         self.rng = component_rng(self.seed, self.name)
         r0 = fs.report(self.state, self.model, self.chamber_pressure_pa, props=self.props)
-        self.sensor = pt.initial_state(r0.tank.pressure_pa)
-        self.sensor_t_s = 0.0
-        self.next_sample = 0          # index of the next sample (time = index / rate)
+        self.sensor = pt.PressureTransducer(p.tank_pressure_sensor, self.rng,
+                                            r0.tank.pressure_pa)
         self._template: tuple[object, object, dict[str, Any]] | None = None
 
     def _apply_inputs(self, inputs: Inputs) -> None:
@@ -231,24 +238,11 @@ class OxidiserFeed(Component):
             self.valve_command = command_position(cmd["position"], self.valve_command)
 
     def _samples(self, t_ns: int, true_pressure_pa: float) -> list[dict[str, Any]]:
-        sp = self.params.tank_pressure_sensor
-        out = []
-        t_s = ns_to_s(t_ns)
-        rate_mhz = round(sp.rate_hz * 1000)
-        while True:
-            t_sample_ns = (self.next_sample * NS_PER_S * 1000) // rate_mhz
-            if t_sample_ns > t_ns:
-                break
-            ts = ns_to_s(t_sample_ns)
-            self.sensor = pt.advance(self.sensor, true_pressure_pa, ts - self.sensor_t_s, sp)
-            self.sensor_t_s = ts
-            out.append({"header": header(t_sample_ns, _TANK_FRAME),
-                        "fluid_pressure": float(pt.reading(self.sensor, sp, self.rng)),
-                        "variance": sp.noise_std_pa ** 2})
-            self.next_sample += 1
-        self.sensor = pt.advance(self.sensor, true_pressure_pa, t_s - self.sensor_t_s, sp)
-        self.sensor_t_s = t_s
-        return out
+        """The tank pressure transducer's samples due by ``t_ns`` (the step's end pressure
+        held over the step: the tank changes over seconds)."""
+        variance = self.sensor.variance_pa2
+        return [fluid_pressure(stamp, value, variance, _TANK_FRAME)
+                for stamp, value in self.sensor.samples(t_ns, true_pressure_pa)]
 
     def step(self, t_ns: int, inputs: Inputs) -> Outputs:
         """Advance from the previous step time to ``t_ns`` with last step's inputs."""

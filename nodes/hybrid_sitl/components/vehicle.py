@@ -355,14 +355,14 @@ class Vehicle(Component):
         if imu is not None and imu.due(t_ns):
             # specific force in the body frame: R^T (a - g)
             f = to_body(env.rotation, ax, ay, az + env.gravity_m_s2)
-            self._sensor_msgs[topics.IMU] += imu.samples(
-                t_ns, specific_force_flu_m_s2=f, omega_flu_rad_s=list(pose[10:13]))
+            self._sensor_msgs[topics.IMU] += msgs.imu_msgs(imu.samples(
+                t_ns, specific_force_flu_m_s2=f, omega_flu_rad_s=list(pose[10:13])), imu)
         if baro is not None and baro.due(t_ns):
-            self._sensor_msgs[topics.BARO] += baro.samples(
-                t_ns, pressure_pa=env.air.pressure_pa)
+            self._sensor_msgs[topics.BARO] += msgs.baro_msgs(baro.samples(
+                t_ns, pressure_pa=env.air.pressure_pa), baro)
         if gps is not None and gps.due(t_ns):
-            self._sensor_msgs[topics.GPS] += gps.samples(
-                t_ns, position_enu_m=np.array(pose[0:3]))
+            self._sensor_msgs[topics.GPS] += msgs.gps_msgs(gps.samples(
+                t_ns, position_enu_m=np.array(pose[0:3])), gps)
 
     def _outputs(self, t_ns: int, truth: tuple[Pose, Vec3, Environment]) -> Outputs:
         pose, accel, env = truth

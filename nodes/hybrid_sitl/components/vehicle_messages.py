@@ -2,8 +2,9 @@
 
 Plain dicts with the ROS field names (``components.base``), every field set and Python
 floats only (the vehicle declares ``canonical_outputs``): nav_msgs/Odometry (CG in
-``world`` ENU, attitude body->world, twist in ``base_link`` FLU), hybrid_msgs/Environment
-and the header-less fields of hybrid_msgs/MassProperties.
+``world`` ENU, attitude body->world, twist in ``base_link`` FLU), hybrid_msgs/Environment,
+the header-less fields of hybrid_msgs/MassProperties, and the sensors' readings
+(``models.sensors``) as sensor_msgs/Imu, FluidPressure and NavSatFix.
 """
 
 from __future__ import annotations
@@ -11,14 +12,54 @@ from __future__ import annotations
 import math
 from typing import Any
 
+from hybrid_sitl.components.base import fluid_pressure
 from hybrid_sitl.models.dynamics import Pose
 from hybrid_sitl.models.frames import Rotation, to_body
 from hybrid_sitl.models.loads import Environment
 from hybrid_sitl.models.mass_properties import MassState
+from hybrid_sitl.models.sensors import Barometer, BaroReading, Gps, GpsReading, Imu, ImuReading
 
-__all__ = ["environment", "mass_fields", "odometry"]
+__all__ = ["baro_msgs", "environment", "gps_msgs", "imu_msgs", "mass_fields", "odometry"]
 
 Msg = dict[str, Any]
+_NO_ORIENTATION = [-1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]   # REP-145: none measured
+STATUS_FIX = 0                       # sensor_msgs/NavSatStatus
+SERVICE_GPS = 1
+COVARIANCE_TYPE_DIAGONAL_KNOWN = 2   # sensor_msgs/NavSatFix
+
+
+def imu_msgs(readings: list[ImuReading], imu: Imu) -> list[Msg]:
+    """sensor_msgs/Imu of each reading (no orientation: ``orientation_covariance[0] = -1``)."""
+    frame, gyro_cov, accel_cov = imu.params.frame_id, imu.gyro_covariance, imu.accel_covariance
+    out = []
+    for stamp, (ax, ay, az), (wx, wy, wz) in readings:
+        out.append({
+            "header": {"stamp": stamp, "frame_id": frame},
+            "orientation": {"x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0},
+            "orientation_covariance": list(_NO_ORIENTATION),
+            "angular_velocity": {"x": wx, "y": wy, "z": wz},
+            "angular_velocity_covariance": list(gyro_cov),
+            "linear_acceleration": {"x": ax, "y": ay, "z": az},
+            "linear_acceleration_covariance": list(accel_cov),
+        })
+    return out
+
+
+def baro_msgs(readings: list[BaroReading], baro: Barometer) -> list[Msg]:
+    """sensor_msgs/FluidPressure of each reading [Pa]."""
+    frame, variance = baro.params.frame_id, baro.variance_pa2
+    return [fluid_pressure(stamp, value, variance, frame) for stamp, value in readings]
+
+
+def gps_msgs(readings: list[GpsReading], gps: Gps) -> list[Msg]:
+    """sensor_msgs/NavSatFix of each fix (covariance diagonal in ENU, known)."""
+    frame = gps.params.frame_id
+    return [{"header": {"stamp": stamp, "frame_id": frame},
+             "status": {"status": STATUS_FIX, "service": SERVICE_GPS},
+             "latitude": lat, "longitude": lon, "altitude": alt,
+             "position_covariance": list(gps.position_covariance),
+             "position_covariance_type": COVARIANCE_TYPE_DIAGONAL_KNOWN}
+            for stamp, lat, lon, alt in readings]
 
 
 def odometry(t_ns: int, pose: Pose, rotation: Rotation) -> Msg:

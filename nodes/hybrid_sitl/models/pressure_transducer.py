@@ -14,20 +14,29 @@ to a step from P_0ss down to P_inf is USU eq. 4.5,
 which the unit test checks. The filter is discretised exactly for an input held constant
 over each interval (zero-order hold: matrix exponential), so the response does not depend
 on the sample rate. Readings add seeded Gaussian noise and a constant bias.
+
+:class:`PressureTransducer` samples one channel on the schedule every sensor uses
+(``models.sampling.SampleClock``: sample k at k * round(1e9 / rate_hz) ns, stamped at its
+own time): over a bus step it advances the filter to each sample time with the true
+pressure held at its value at the end of each interval (the component gives the pressure
+along the step, e.g. interpolated between its substeps), reads, and ends at the step's end.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
 
 from hybrid_sitl.models.errors import require, require_non_negative, require_positive
+from hybrid_sitl.models.sampling import SampleClock
+from hybrid_sitl.timebase import ns_to_s
 
-__all__ = ["TransducerParams", "TransducerState", "advance", "initial_state", "reading",
-           "step_response_pa"]
+__all__ = ["PressureTransducer", "TransducerParams", "TransducerState", "advance",
+           "initial_state", "reading", "step_response_pa"]
 
 
 @dataclass(frozen=True, slots=True)
@@ -115,3 +124,32 @@ def step_response_pa(t_s: float, p0_pa: float, p_inf_pa: float, zeta: float,
     q = math.sqrt(zeta * zeta - 1.0)
     return p_inf_pa + (p0_pa - p_inf_pa) * math.exp(-zeta * wn * t_s) * (
         zeta / q * math.sinh(q * wn * t_s) + math.cosh(q * wn * t_s))
+
+
+class PressureTransducer:
+    """One pressure channel: the lag filter, its sample schedule and its noise."""
+
+    def __init__(self, params: TransducerParams, rng: np.random.Generator,
+                 pressure_pa: float) -> None:
+        self.params = params
+        self.clock = SampleClock(params.rate_hz)
+        self.state = initial_state(pressure_pa)
+        self.t_ns = 0
+        self._rng = rng
+        self.variance_pa2 = params.noise_std_pa ** 2
+
+    def samples(self, t_ns: int, pressure_pa: Callable[[int], float] | float
+                ) -> list[tuple[int, float]]:
+        """(stamp [ns], reading [Pa]) of every sample due by ``t_ns``; the filter ends at
+        ``t_ns``. ``pressure_pa``: the true pressure, constant or as a function of time
+        [ns] over the step (each interval holds its end value)."""
+        at = pressure_pa if callable(pressure_pa) else (lambda _t, p=pressure_pa: p)
+        out = []
+        p = self.params
+        for stamp in self.clock.stamps(t_ns):
+            self.state = advance(self.state, at(stamp), ns_to_s(stamp - self.t_ns), p)
+            self.t_ns = stamp
+            out.append((stamp, float(reading(self.state, p, self._rng))))
+        self.state = advance(self.state, at(t_ns), ns_to_s(t_ns - self.t_ns), p)
+        self.t_ns = t_ns
+        return out

@@ -1,13 +1,15 @@
 """Seeded sensor models (IMU, barometer, GPS), each sampling at its own rate.
 
-Every sensor runs on its own schedule: sample ``k`` is due at ``k * period_ns`` with
+Every sensor runs on its own schedule (``models.sampling.SampleClock``, the one every
+sensor and transducer uses): sample ``k`` is due at ``k * period_ns`` with
 ``period_ns = round(1e9 / rate_hz)``, independent of the bus step. ``due(t_ns)`` says whether
 a sample is due at or before ``t_ns``; ``sample(t_ns, ...truth...)`` returns the next due
-message (stamped with its scheduled time) or None; ``samples(...)`` returns all that are due
-(call them from the vehicle's internal substeps to get truth at the sample times). The
-message dicts are the core of sensor_msgs/Imu, FluidPressure and NavSatFix (field names
-of the ROS types, ``hybrid_sitl.components.base.header``). All randomness comes from the
-generator passed in, drawn in a fixed order per sample, so a seed gives the same stream.
+reading (stamped with its scheduled time) or None; ``samples(...)`` returns all that are due
+(call them from the vehicle's internal substeps to get truth at the sample times). Readings
+are values (``ImuReading``, ``BaroReading``, ``GpsReading``); the vehicle component turns
+them into sensor_msgs/Imu, FluidPressure and NavSatFix messages. All randomness comes from
+the generator passed in, drawn in a fixed order per sample, so a seed gives the same
+stream.
 
 Noise models:
 - IMU (FLU, ``base_link``): measured = clip(truth + bias + white, +-range), per axis.
@@ -28,11 +30,10 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
-from hybrid_sitl.components.base import header
 from hybrid_sitl.models.errors import (
     require,
     require_non_negative,
@@ -40,21 +41,45 @@ from hybrid_sitl.models.errors import (
     require_range,
 )
 from hybrid_sitl.models.geodesy import enu_to_geodetic
+from hybrid_sitl.models.sampling import SampleClock
 from hybrid_sitl.timebase import NS_PER_S
 
 __all__ = [
     "BaroParams",
+    "BaroReading",
     "Barometer",
     "Gps",
     "GpsParams",
+    "GpsReading",
     "Imu",
     "ImuParams",
+    "ImuReading",
     "specific_force_flu",
 ]
 
-STATUS_FIX = 0
-SERVICE_GPS = 1
-COVARIANCE_TYPE_DIAGONAL_KNOWN = 2
+
+class ImuReading(NamedTuple):
+    """One IMU sample: specific force [m/s^2] and body rate [rad/s], FLU, at ``stamp_ns``."""
+
+    stamp_ns: int
+    accel_flu_m_s2: tuple[float, float, float]
+    gyro_flu_rad_s: tuple[float, float, float]
+
+
+class BaroReading(NamedTuple):
+    """One barometer sample: static pressure [Pa] at ``stamp_ns``."""
+
+    stamp_ns: int
+    pressure_pa: float
+
+
+class GpsReading(NamedTuple):
+    """One GPS fix: WGS84 latitude and longitude [deg], ellipsoidal height [m]."""
+
+    stamp_ns: int
+    latitude_deg: float
+    longitude_deg: float
+    altitude_m: float
 
 
 def specific_force_flu(acceleration_enu_m_s2: np.ndarray, gravity_enu_m_s2: np.ndarray,
@@ -86,29 +111,11 @@ def _clip(x: float, limit: float) -> float:
     return -limit if x < -limit else (limit if x > limit else x)
 
 
-def _diag9(variances: Any) -> list[float]:
+def diag9(variances: Any) -> list[float]:
+    """A 3x3 covariance, row by row, with ``variances`` on its diagonal."""
     out = [0.0] * 9
     out[0], out[4], out[8] = (float(x) for x in variances)
     return out
-
-
-class _Scheduled:
-    """Sample-time bookkeeping shared by the sensors."""
-
-    def __init__(self, rate_hz: float) -> None:
-        self.period_ns = max(round(NS_PER_S / rate_hz), 1)
-        self.next_sample_ns = 0
-
-    def due(self, t_ns: int) -> bool:
-        """True if a sample is due at or before ``t_ns``."""
-        return self.next_sample_ns <= t_ns
-
-    def _take(self, t_ns: int) -> int | None:
-        if self.next_sample_ns > t_ns:
-            return None
-        stamp = self.next_sample_ns
-        self.next_sample_ns += self.period_ns
-        return stamp
 
 
 @dataclass(frozen=True, slots=True)
@@ -136,7 +143,7 @@ class ImuParams:
         require_positive("gyro_range_rad_s", self.gyro_range_rad_s)
 
 
-class Imu(_Scheduled):
+class Imu(SampleClock):
     """Accelerometer (specific force) and gyro in FLU with noise, bias, random walk, range."""
 
     def __init__(self, params: ImuParams, rng: np.random.Generator) -> None:
@@ -153,8 +160,8 @@ class Imu(_Scheduled):
         self.gyro_noise_std_rad_s = p.gyro_noise_density_rad_s_rthz * sqrt_rate
         self._accel_walk = p.accel_bias_random_walk_m_s3_rthz / sqrt_rate
         self._gyro_walk = p.gyro_bias_random_walk_rad_s2_rthz / sqrt_rate
-        self._accel_cov = _diag9((self.accel_noise_std_m_s2 ** 2,) * 3)
-        self._gyro_cov = _diag9((self.gyro_noise_std_rad_s ** 2,) * 3)
+        self.accel_covariance = diag9((self.accel_noise_std_m_s2 ** 2,) * 3)
+        self.gyro_covariance = diag9((self.gyro_noise_std_rad_s ** 2,) * 3)
 
     @property
     def accel_bias_m_s2(self) -> np.ndarray:
@@ -167,9 +174,9 @@ class Imu(_Scheduled):
         return np.array(self._gyro_bias)
 
     def sample(self, t_ns: int, *, specific_force_flu_m_s2: np.ndarray,
-               omega_flu_rad_s: np.ndarray) -> dict[str, Any] | None:
-        """The next due sensor_msgs/Imu dict, or None if no sample is due by ``t_ns``."""
-        stamp = self._take(t_ns)
+               omega_flu_rad_s: np.ndarray) -> ImuReading | None:
+        """The next due reading, or None if no sample is due by ``t_ns``."""
+        stamp = self.take(t_ns)
         if stamp is None:
             return None
         p = self.params
@@ -186,22 +193,14 @@ class Imu(_Scheduled):
         a_lim, g_lim = p.accel_range_m_s2, p.gyro_range_rad_s
         fx, fy, fz = _floats3(specific_force_flu_m_s2)
         wx, wy, wz = _floats3(omega_flu_rad_s)
-        return {
-            "header": {"stamp": stamp, "frame_id": p.frame_id},
-            "orientation": {"x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0},
-            "orientation_covariance": [-1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
-            "angular_velocity": {"x": _clip(wx + c0 + g_std * n9, g_lim),
-                                 "y": _clip(wy + c1 + g_std * n10, g_lim),
-                                 "z": _clip(wz + c2 + g_std * n11, g_lim)},
-            "angular_velocity_covariance": list(self._gyro_cov),
-            "linear_acceleration": {"x": _clip(fx + b0 + a_std * n6, a_lim),
-                                    "y": _clip(fy + b1 + a_std * n7, a_lim),
-                                    "z": _clip(fz + b2 + a_std * n8, a_lim)},
-            "linear_acceleration_covariance": list(self._accel_cov),
-        }
+        return ImuReading(stamp, (_clip(fx + b0 + a_std * n6, a_lim),
+                                  _clip(fy + b1 + a_std * n7, a_lim),
+                                  _clip(fz + b2 + a_std * n8, a_lim)),
+                          (_clip(wx + c0 + g_std * n9, g_lim), _clip(wy + c1 + g_std * n10, g_lim),
+                           _clip(wz + c2 + g_std * n11, g_lim)))
 
     def samples(self, t_ns: int, *, specific_force_flu_m_s2: np.ndarray,
-                omega_flu_rad_s: np.ndarray) -> list[dict[str, Any]]:
+                omega_flu_rad_s: np.ndarray) -> list[ImuReading]:
         """Every sample due by ``t_ns``, all from the same truth."""
         out = []
         while self.due(t_ns):
@@ -238,7 +237,7 @@ class BaroParams:
                 f"({self.min_pressure_pa})")
 
 
-class Barometer(_Scheduled):
+class Barometer(SampleClock):
     """Static pressure with lag, bias and noise (sensor_msgs/FluidPressure)."""
 
     def __init__(self, params: BaroParams, rng: np.random.Generator) -> None:
@@ -249,9 +248,9 @@ class Barometer(_Scheduled):
         dt = self.period_ns / NS_PER_S
         self._gain = 1.0 if params.lag_s <= 0.0 else 1.0 - math.exp(-dt / params.lag_s)
 
-    def sample(self, t_ns: int, *, pressure_pa: float) -> dict[str, Any] | None:
-        """The next due FluidPressure dict (Pa), or None."""
-        stamp = self._take(t_ns)
+    def sample(self, t_ns: int, *, pressure_pa: float) -> BaroReading | None:
+        """The next due reading [Pa], or None."""
+        stamp = self.take(t_ns)
         if stamp is None:
             return None
         p = self.params
@@ -262,10 +261,14 @@ class Barometer(_Scheduled):
         value = self._filtered_pa + p.bias_pa + p.noise_std_pa * float(
             self._rng.standard_normal())
         value = min(max(value, p.min_pressure_pa), p.max_pressure_pa)
-        return {"header": header(stamp, p.frame_id), "fluid_pressure": value,
-                "variance": p.noise_std_pa ** 2}
+        return BaroReading(stamp, value)
 
-    def samples(self, t_ns: int, *, pressure_pa: float) -> list[dict[str, Any]]:
+    @property
+    def variance_pa2(self) -> float:
+        """The variance of a reading's noise [Pa^2]."""
+        return self.params.noise_std_pa ** 2
+
+    def samples(self, t_ns: int, *, pressure_pa: float) -> list[BaroReading]:
         """Every sample due by ``t_ns``."""
         out = []
         while self.due(t_ns):
@@ -294,7 +297,7 @@ class GpsParams:
         require_non_negative("vertical_noise_std_m", self.vertical_noise_std_m)
 
 
-class Gps(_Scheduled):
+class Gps(SampleClock):
     """Position fix (sensor_msgs/NavSatFix) from the ENU truth."""
 
     def __init__(self, params: GpsParams, rng: np.random.Generator) -> None:
@@ -304,25 +307,20 @@ class Gps(_Scheduled):
         p = params
         self._std = np.array([p.horizontal_noise_std_m, p.horizontal_noise_std_m,
                               p.vertical_noise_std_m])
+        self.position_covariance = diag9(self._std ** 2)   # ENU (NavSatFix order)
 
-    def sample(self, t_ns: int, *, position_enu_m: np.ndarray) -> dict[str, Any] | None:
-        """The next due NavSatFix dict, or None."""
-        stamp = self._take(t_ns)
+    def sample(self, t_ns: int, *, position_enu_m: np.ndarray) -> GpsReading | None:
+        """The next due fix, or None."""
+        stamp = self.take(t_ns)
         if stamp is None:
             return None
         p = self.params
         enu = np.asarray(position_enu_m, float) + self._std * self._rng.standard_normal(3)
         lat, lon, alt = enu_to_geodetic(enu, p.latitude_deg, p.longitude_deg,
                                         p.ellipsoid_height_m)
-        return {
-            "header": header(stamp, p.frame_id),
-            "status": {"status": STATUS_FIX, "service": SERVICE_GPS},
-            "latitude": lat, "longitude": lon, "altitude": alt,
-            "position_covariance": _diag9(self._std ** 2),
-            "position_covariance_type": COVARIANCE_TYPE_DIAGONAL_KNOWN,
-        }
+        return GpsReading(stamp, lat, lon, alt)
 
-    def samples(self, t_ns: int, *, position_enu_m: np.ndarray) -> list[dict[str, Any]]:
+    def samples(self, t_ns: int, *, position_enu_m: np.ndarray) -> list[GpsReading]:
         """Every sample due by ``t_ns``."""
         out = []
         while self.due(t_ns):

@@ -44,13 +44,7 @@ def imports(path: Path) -> list[tuple[int, str]]:
     return out
 
 
-# models/sensors.py still builds message dicts with components.base.header (issue 11: one
-# sampler, models return values): strict, so the mark must go when that is fixed.
-KNOWN = {"models": pytest.mark.xfail(strict=True, reason="models/sensors.py builds messages")}
-
-
-@pytest.mark.parametrize("layer", [pytest.param(layer, marks=KNOWN.get(layer, ()))
-                                   for layer in sorted(FORBIDDEN)])
+@pytest.mark.parametrize("layer", sorted(FORBIDDEN))
 def test_layer_imports_only_downwards(layer: str) -> None:
     bad = []
     for path in sorted((PKG / layer).rglob("*.py")):

@@ -298,12 +298,13 @@ def test_messages_are_canonical_in_thrust_curve_mode(tmp_path):
 
 @pytest.mark.parametrize("mode", ["chamber", "thrust_curve"])
 def test_chamber_pressure_sensor_is_the_transducer_model(mode, n2o_table, tmp_path):
-    """The motor's lean sensor update gives exactly models/pressure_transducer.py's
-    advance + reading on the published chamber pressure."""
+    """The chamber transducer samples on the schedule every sensor uses (sample k at
+    k * round(1e9 / rate_hz) ns, stamped at its own time, several in a step when the rate
+    is above the bus rate); in thrust-curve mode, where the chamber is the constant ambient,
+    its readings are exactly models/pressure_transducer.PressureTransducer's."""
     from hybrid_sitl.components.base import component_rng
     from hybrid_sitl.models import pressure_transducer as pt
-    from hybrid_sitl.timebase import ns_to_s
-    sensor = {"noise_std_pa": 40.0, "bias_pa": 7.0, "rate_hz": 150.0}
+    sensor = {"noise_std_pa": 40.0, "bias_pa": 7.0, "rate_hz": 450.0}
     if mode == "chamber":
         m = _motor(n2o_table, chamber_pressure_sensor=sensor)
     else:
@@ -312,23 +313,23 @@ def test_chamber_pressure_sensor_is_the_transducer_model(mode, n2o_table, tmp_pa
         m = Motor(build(MotorParams, {"mode": "thrust_curve",
                                       "thrust_curve": {"file": str(eng)},
                                       "chamber_pressure_sensor": sensor}))
-    outputs = _drive(m, 300, lambda t: 1.6)
-    sp = m.params.chamber_pressure_sensor
-    rng = component_rng(m.seed, "motor.chamber_pressure")
-    state = pt.initial_state(m.params.default_ambient_pressure_pa)
-    next_s, expected, got = 0.0, [], []
-    for k, out in enumerate(outputs):
-        t_s = ns_to_s(k * 5_000_000)
-        if k:
-            dt = t_s - ns_to_s((k - 1) * 5_000_000)
-            state = pt.advance(state, out[topics.MOTOR_STATE][0]["chamber_pressure_pa"], dt, sp)
-        if t_s + 1e-12 >= next_s:
-            expected.append(float(pt.reading(state, sp, rng)))
-            while next_s <= t_s + 1e-12:
-                next_s += 1.0 / sp.rate_hz
-        got += [s["fluid_pressure"] for s in out.get(topics.CHAMBER_PRESSURE, [])]
-    assert len(got) == len(expected) > 200
-    assert got == expected
+    if mode == "chamber":
+        outputs = _drive(m, 300, lambda t: 1.6)
+    else:   # the ambient held: the transducer's truth is a constant
+        outputs = [m.step(k * 5_000_000, {} if k != 3 else {topics.IGNITER_CMD: [
+            {"fire": True}]}) for k in range(300)]
+    period = round(1e9 / 450.0)
+    got = [(s["header"]["stamp"], s["fluid_pressure"], k) for k, out in enumerate(outputs)
+           for s in out.get(topics.CHAMBER_PRESSURE, [])]
+    assert [t for t, _, _ in got] == [i * period for i in range(len(got))]
+    assert len(got) == (299 * 5_000_000) // period + 1
+    assert all((k - 1) * 5_000_000 < t <= k * 5_000_000 for t, _, k in got if k)
+    if mode == "thrust_curve":
+        ref = pt.PressureTransducer(m.params.chamber_pressure_sensor,
+                                    component_rng(m.seed, "motor.chamber_pressure"),
+                                    m.params.default_ambient_pressure_pa)
+        expected = [v for k in range(300) for _, v in ref.samples(k * 5_000_000, 101325.0)]
+        assert [v for _, v, _ in got] == expected
 
 
 # --- the coupled feed and motor (components/feed_link.py) ------------------------------------

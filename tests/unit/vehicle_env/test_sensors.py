@@ -1,4 +1,5 @@
-"""IMU, barometer and GPS: noise statistics, bias, lag, rates, determinism, message shape."""
+"""IMU, barometer and GPS: noise statistics, bias, lag, rates, determinism; the readings as
+messages (``components.vehicle_messages``): their shape."""
 
 from __future__ import annotations
 
@@ -7,6 +8,7 @@ import math
 import numpy as np
 import pytest
 
+from hybrid_sitl.components.vehicle_messages import baro_msgs, gps_msgs, imu_msgs
 from hybrid_sitl.models.errors import ParameterError
 from hybrid_sitl.models.geodesy import geodetic_to_enu
 from hybrid_sitl.models.sensors import (
@@ -33,8 +35,9 @@ def _run_imu(imu: Imu, n: int, f=(9.80665, 0.0, 0.0), w=(0.0, 0.0, 0.0)):
     out = []
     for k in range(n):
         t = k * imu.period_ns
-        msg = imu.sample(t, specific_force_flu_m_s2=np.array(f), omega_flu_rad_s=np.array(w))
-        out.append(msg)
+        reading = imu.sample(t, specific_force_flu_m_s2=np.array(f),
+                             omega_flu_rad_s=np.array(w))
+        out += imu_msgs([reading], imu)
     acc = np.array([_vec(m["linear_acceleration"]) for m in out])
     gyr = np.array([_vec(m["angular_velocity"]) for m in out])
     return out, acc, gyr
@@ -114,7 +117,7 @@ def test_rates_independent_of_bus(rate_hz: float, step_s: float, duration_s: flo
         stamps = []
         for k in range(steps + 1):
             t_ns = round(k * step_s * 1e9)
-            stamps += [m["header"]["stamp"] for m in sensor.samples(t_ns, **truth)]
+            stamps += [r.stamp_ns for r in sensor.samples(t_ns, **truth)]
         period = sensor.period_ns
         end_ns = round(steps * step_s * 1e9)
         assert len(stamps) == end_ns // period + 1
@@ -145,12 +148,13 @@ def test_barometer_lag_and_noise() -> None:
     baro = Barometer(BaroParams(rate_hz=100.0, noise_std_pa=0.0, lag_s=0.1,
                                 min_pressure_pa=0.0), np.random.default_rng(0))
     baro.sample(0, pressure_pa=0.0)
-    readings = [baro.sample(k * 10_000_000, pressure_pa=1000.0)["fluid_pressure"]
+    readings = [baro.sample(k * 10_000_000, pressure_pa=1000.0).pressure_pa
                 for k in range(1, 11)]
     assert readings[-1] == pytest.approx(1000.0 * (1 - math.exp(-1.0)), rel=1e-12)
     noisy = Barometer(BaroParams(rate_hz=100.0, noise_std_pa=3.0, bias_pa=5.0),
                       np.random.default_rng(1))
-    msgs = [noisy.sample(k * 10_000_000, pressure_pa=90_000.0) for k in range(20_000)]
+    msgs = baro_msgs([noisy.sample(k * 10_000_000, pressure_pa=90_000.0)
+                      for k in range(20_000)], noisy)
     vals = np.array([m["fluid_pressure"] for m in msgs])
     assert vals.std() == pytest.approx(3.0, rel=0.03)
     assert vals.mean() == pytest.approx(90_005.0, abs=4 * 3.0 / math.sqrt(2e4))
@@ -160,9 +164,9 @@ def test_barometer_lag_and_noise() -> None:
 def test_barometer_clips_to_its_range() -> None:
     """The default part reads 10-1200 mbar: 31 km up it reads 1000 Pa, not 700."""
     baro = Barometer(BaroParams(rate_hz=100.0, noise_std_pa=0.0), np.random.default_rng(0))
-    assert baro.sample(0, pressure_pa=700.0)["fluid_pressure"] == 1_000.0
-    assert baro.sample(10_000_000, pressure_pa=130_000.0)["fluid_pressure"] == 120_000.0
-    assert baro.sample(20_000_000, pressure_pa=90_000.0)["fluid_pressure"] == 90_000.0
+    assert baro.sample(0, pressure_pa=700.0).pressure_pa == 1_000.0
+    assert baro.sample(10_000_000, pressure_pa=130_000.0).pressure_pa == 120_000.0
+    assert baro.sample(20_000_000, pressure_pa=90_000.0).pressure_pa == 90_000.0
     with pytest.raises(ParameterError, match="max_pressure_pa"):
         BaroParams(min_pressure_pa=2_000.0, max_pressure_pa=1_000.0)
 
@@ -174,7 +178,7 @@ def test_gps_fix_and_noise() -> None:
     site = {"latitude_deg": 35.35, "longitude_deg": -117.81, "ellipsoid_height_m": 670.0}
     exact = Gps(GpsParams(horizontal_noise_std_m=0.0, vertical_noise_std_m=0.0, **site),
                 np.random.default_rng(0))
-    fix = exact.sample(0, position_enu_m=np.array([0.0, 0.0, 300.0]))
+    [fix] = gps_msgs([exact.sample(0, position_enu_m=np.array([0.0, 0.0, 300.0]))], exact)
     assert fix["latitude"] == pytest.approx(35.35, abs=1e-12)
     assert fix["longitude"] == pytest.approx(-117.81, abs=1e-12)
     assert fix["altitude"] == pytest.approx(970.0, abs=1e-6)
@@ -183,7 +187,8 @@ def test_gps_fix_and_noise() -> None:
     gps = Gps(GpsParams(horizontal_noise_std_m=2.5, vertical_noise_std_m=5.0, **site),
               np.random.default_rng(3))
     truth = np.array([200.0, -1500.0, 2500.0])
-    fixes = [gps.sample(k * gps.period_ns, position_enu_m=truth) for k in range(5000)]
+    fixes = gps_msgs([gps.sample(k * gps.period_ns, position_enu_m=truth)
+                      for k in range(5000)], gps)
     enu = np.array([geodetic_to_enu(f["latitude"], f["longitude"], f["altitude"], 35.35,
                                     -117.81, 670.0) for f in fixes])
     np.testing.assert_allclose(enu.std(axis=0), [2.5, 2.5, 5.0], rtol=0.05)
