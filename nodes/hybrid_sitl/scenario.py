@@ -8,7 +8,7 @@ from pathlib import Path
 from typing import Any
 
 from hybrid_sitl.components.registry import COMPONENTS
-from hybrid_sitl.engine.batch import build_components, build_run, scenario_nodes
+from hybrid_sitl.engine.batch import build_params, build_run, scenario_nodes
 from hybrid_sitl.engine.conductor import RunParams, SimClockParams
 from hybrid_sitl.models.errors import ParameterError
 from hybrid_sitl.params import ALL_NODES, ScenarioError, load_yaml
@@ -34,7 +34,11 @@ class Scenario:
 
 def load(path: str | Path, *, seed: int | None = None, t_end_s: float | None = None,
          without: tuple[str, ...] = ()) -> Scenario:
-    """Parse and validate every parameter of every node; raise ScenarioError (one line)."""
+    """Parse and validate every parameter of every node; raise ScenarioError (one line).
+
+    Validation builds each node's parameters and runs its component's model checks
+    (``Component.check``: an overfilled tank, an unreadable thrust curve); the components
+    themselves, with their tables, are built once by the engine that runs them."""
     path = Path(path)
     data = load_yaml(path)
     for section in data:
@@ -53,9 +57,9 @@ def load(path: str | Path, *, seed: int | None = None, t_end_s: float | None = N
     where = "sim_clock"
     try:
         run, clock = build_run(data, seed, t_end_s)
-        for name in nodes:
+        for name in nodes:   # parameters only: the run builds the components, once
             where = name
-            build_components(data, (name,), run)
+            build_params(data, name, run)
     except ParameterError as exc:
         section = where if where in data or where == "sim_clock" else ALL_NODES
         if exc.param in ("step_s", "seed"):

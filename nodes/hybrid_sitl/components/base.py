@@ -75,6 +75,13 @@ class Component(ABC):
         self.seed = int(seed)
         self.reset()
 
+    @classmethod
+    def check(cls, params: Any) -> None:
+        """Checks of ``params`` that need the component's models (ParameterError), run when
+        a scenario is validated, before anything is built; the parameters' own range checks
+        are in their ``__post_init__``. Default: none."""
+        return None
+
     @abstractmethod
     def reset(self) -> None:
         """Return to the initial state (t = 0). Called by ``__init__``."""

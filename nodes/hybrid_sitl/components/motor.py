@@ -208,6 +208,14 @@ class Motor(Component):
             self._table = build_table(params)
         super().__init__(params, seed)
 
+    @classmethod
+    def check(cls, params: MotorParams) -> None:
+        """The thrust curve file reads (thrust-curve mode; the CEA table is built by the
+        run, cached on disk)."""
+        if params.mode == "thrust_curve":
+            curve_model.load(Path(params.thrust_curve.file),
+                             params.thrust_curve.propellant_mass_kg or None)
+
     # --- state -----------------------------------------------------------------------------
     def reset(self) -> None:
         p: MotorParams = self.params

@@ -207,6 +207,12 @@ class OxidiserFeed(Component):
     Params: ClassVar[type] = OxidiserFeedParams
     canonical_outputs: ClassVar[bool] = True
 
+    @classmethod
+    def check(cls, params: OxidiserFeedParams) -> None:
+        """The load is possible: fill temperature, injector sizing and the tank's fill
+        (ParameterError otherwise), as ``reset`` computes them."""
+        fs.initial_state(feed_params(params))
+
     def reset(self) -> None:
         """Load the tank (ParameterError for an impossible load), valve at its initial position."""
         p: OxidiserFeedParams = self.params

@@ -32,8 +32,8 @@ from hybrid_sitl.summary import summarize
 from hybrid_sitl.timebase import ns_to_s
 
 EVENT_TOPICS = (topics.FC_EVENTS, topics.SIM_EVENTS)
-__all__ = ["CHECK_ENV", "BatchResult", "NonCanonicalMessage", "build_components", "build_run",
-           "run_batch", "scenario_nodes"]
+__all__ = ["CHECK_ENV", "BatchResult", "NonCanonicalMessage", "build_components",
+           "build_params", "build_run", "run_batch", "scenario_nodes"]
 
 
 @dataclass(frozen=True, slots=True)
@@ -79,17 +79,27 @@ def build_run(scenario: Mapping[str, Any], seed: int | None = None,
     return run, build(SimClockParams, clock)
 
 
+def build_params(scenario: Mapping[str, Any], name: str, run: RunParams
+                 ) -> tuple[type[Component], Any]:
+    """(component class, parameters) of node ``name``, fully validated: every parameter's
+    range and the checks that need the component's models (``Component.check``), without
+    building the component (ParameterError)."""
+    mapping = node_params(scenario, name)
+    cls = component_class(name, mapping.pop("component_class", None))
+    mapping["step_s"] = run.step_s
+    mapping.pop("seed", None)
+    mapping.pop("use_sim_time", None)
+    params = build(cls.Params, mapping)
+    cls.check(params)
+    return cls, params
+
+
 def build_components(scenario: Mapping[str, Any], nodes: tuple[str, ...],
                      run: RunParams) -> list[Component]:
     """Instantiate each node's component from its parameters (validates them)."""
     comps = []
     for name in nodes:
-        mapping = node_params(scenario, name)
-        cls = component_class(name, mapping.pop("component_class", None))
-        mapping["step_s"] = run.step_s
-        mapping.pop("seed", None)
-        mapping.pop("use_sim_time", None)
-        params = build(cls.Params, mapping)
+        cls, params = build_params(scenario, name, run)
         comps.append(cls(params, seed=run.seed))
     return comps
 
