@@ -21,7 +21,7 @@ import sys
 from collections.abc import Callable
 from importlib import import_module
 
-from hybrid_sitl import exit_codes
+from hybrid_sitl import exit_codes, notices
 from hybrid_sitl.params import ScenarioError
 
 # Modules of this package with ``register(subparsers)``; each sets ``func`` on its parser.
@@ -44,6 +44,7 @@ def main(argv: list[str] | None = None) -> int:
     """Entry point: parse, dispatch, turn bad input into one line and exit code 2."""
     args = parser().parse_args(argv)
     os.environ.setdefault("MPLBACKEND", "Agg")
+    notices.install("hybrid-sitl")
     func: Callable[[argparse.Namespace], int] = args.func
     try:
         return func(args)

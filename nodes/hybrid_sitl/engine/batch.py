@@ -27,6 +27,7 @@ from hybrid_sitl.components.registry import ORDER, component_class
 from hybrid_sitl.engine.conductor import Conductor, RunParams, SimClockParams
 from hybrid_sitl.engine.record import Record
 from hybrid_sitl.engine.stepper import CHECK_ENV, NonCanonicalMessage, Stepper
+from hybrid_sitl.notices import attribute
 from hybrid_sitl.params import ALL_NODES, build, node_params
 from hybrid_sitl.summary import summarize
 from hybrid_sitl.timebase import ns_to_s
@@ -99,6 +100,7 @@ def build_components(scenario: Mapping[str, Any], nodes: tuple[str, ...],
     """Instantiate each node's component from its parameters (validates them)."""
     comps = []
     for name in nodes:
+        attribute(name)   # a warning while building names this node
         cls, params = build_params(scenario, name, run)
         comps.append(cls(params, seed=run.seed))
     return comps
@@ -111,7 +113,7 @@ def _step_loop(stepper: Stepper, conductor: Conductor, records: list[Record],
     step = 0
     while True:
         t_ns = time_ns(step)
-        current = run_step(step, t_ns, records)
+        current = run_step(step, t_ns, records, before=attribute)
         for name in EVENT_TOPICS:
             if name in current:
                 conductor.observe(step, current[name])

@@ -25,7 +25,13 @@ class ParameterError(ValueError):
 
 
 class ModelWarning(UserWarning):
-    """A model left its validated envelope (e.g. thermochemistry table clamped)."""
+    """A model left its validated envelope (e.g. thermochemistry table clamped). The text
+    is one line saying what it means for the result (the run shows it as a warning)."""
+
+
+class ModelNotice(ModelWarning):
+    """A note known to be harmless (e.g. a table's unconverged points filled from their
+    neighbours): the run puts it in the debug log."""
 
 
 def require(ok: bool, param: str, value: Any, allowed: str) -> None:

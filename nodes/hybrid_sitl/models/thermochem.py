@@ -28,7 +28,7 @@ from typing import Literal, Protocol
 
 import numpy as np
 
-from hybrid_sitl.models.errors import ModelWarning, ParameterError, require
+from hybrid_sitl.models.errors import ModelNotice, ModelWarning, ParameterError, require
 from hybrid_sitl.models.propellants import PropellantPair
 
 __all__ = ["ThermoProps", "ThermoTable", "GridSpec", "CeaTable", "CstarGammaTable",
@@ -139,9 +139,11 @@ class CeaTable:
         if (of_c != of_ratio or pc_c != chamber_pressure_pa) and not self._warned:
             self._warned = True
             warnings.warn(
-                f"thermochemistry table {self.name}: O/F {of_ratio:.3g}, Pc "
-                f"{chamber_pressure_pa:.4g} Pa outside O/F [{of_lo:g}, {of_hi:g}] x Pc "
-                f"[{pc_lo:g}, {pc_hi:g}] Pa; clamped (warned once)", ModelWarning, stacklevel=3)
+                f"thermochemistry table {self.name}: the chamber reached O/F {of_ratio:.4g} at "
+                f"{chamber_pressure_pa:.4g} Pa, outside the table (O/F {of_lo:g}-{of_hi:g}, "
+                f"Pc {pc_lo:g}-{pc_hi:g} Pa): its gas properties are held at the table's "
+                "edge there, so thrust and c* are approximate while it stays outside (warned "
+                "once)", ModelWarning, stacklevel=3)
         return of_c, pc_c
 
     def props(self, of_ratio: float, chamber_pressure_pa: float) -> ThermoProps:
@@ -192,8 +194,10 @@ class CstarGammaTable:
         of_c = min(max(of_ratio, lo), hi)
         if of_c != of_ratio and not self._warned:
             self._warned = True
-            warnings.warn(f"c*/k table {self.name}: O/F {of_ratio:.3g} outside "
-                          f"[{lo:g}, {hi:g}]; clamped (warned once)", ModelWarning, stacklevel=2)
+            warnings.warn(f"c*/k table {self.name}: the chamber reached O/F {of_ratio:.3g}, "
+                          f"outside the table's {lo:g}-{hi:g}: c* and k are held at its edge "
+                          "there, so thrust is approximate while it stays outside (warned "
+                          "once)", ModelWarning, stacklevel=2)
         c_star = float(self._cstar(of_c))
         k = float(self._gamma(of_c))
         rt = (c_star * vandenkerckhove(k)) ** 2
@@ -336,7 +340,8 @@ def build_cea_table(pair: PropellantPair, expansion_ratio: float,
                 values[:, i, j] = row
     if not ok.all():
         warnings.warn(f"CEA table {name}: {int((~ok).sum())} of {ok.size} points did not "
-                      "converge; filled from the nearest O/F", ModelWarning, stacklevel=2)
+                      "converge and were filled from the nearest O/F (the table's fuel-rich, "
+                      "low-pressure corner)", ModelNotice, stacklevel=2)
         _fill_gaps(values, ok, nozzle_flow)
     if use_cache:
         path.parent.mkdir(parents=True, exist_ok=True)

@@ -52,7 +52,7 @@ from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor
 from rclpy.signals import SignalHandlerOptions
 
-from hybrid_sitl import exit_codes, topics
+from hybrid_sitl import exit_codes, notices, topics
 from hybrid_sitl.engine.batch import gc_paused
 from hybrid_sitl.engine.record import Record
 from hybrid_sitl.engine.stepper import Stepper
@@ -103,6 +103,7 @@ class Container:
         self.hosts: list[HostedNode] = []
         claimed: set[str] = set()
         for name in hosted:
+            notices.attribute(name)
             host = HostedNode(name, internal, self._on_outside, claimed)
             self.hosts.append(host)
             inbox_topics.update(t for t in type(host.component).subscribes if t not in internal)
@@ -254,6 +255,7 @@ class Container:
         """The stepper names the component it is about to step (for the watchdog)."""
         current = self.current
         self.current = (node, current[1] if current else 0, time.monotonic())
+        notices.attribute(node)
 
     def _startup(self) -> bool:
         clock = self.clock
@@ -412,6 +414,7 @@ class Container:
 def main() -> None:
     """Entry point ``container``."""
     install_stop_handlers()
+    notices.install("container")
     rclpy.init(args=sys.argv, signal_handler_options=SignalHandlerOptions.NO)
     container: Container | None = None
     code = exit_codes.OK

@@ -14,7 +14,7 @@ from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 
-from hybrid_sitl import exit_codes
+from hybrid_sitl import exit_codes, notices
 from hybrid_sitl.models.errors import ParameterError
 from hybrid_sitl.params import unflatten
 
@@ -84,6 +84,7 @@ def run(make_node: Callable[[], Any], spin: Callable[[Any, Executor], None]) -> 
     cost a lockstep node 80 % of its time (py-spy, bench/lockstep.py).
     """
     install_stop_handlers()
+    notices.install(_node_name_from_argv())
     rclpy.init(args=sys.argv, signal_handler_options=SignalHandlerOptions.NO)
     node = None
     code = 0

@@ -91,7 +91,8 @@ def test_burn_through_ends_fuel_flow(n2o_table):
 
 def test_ambient_pressure_from_environment(n2o_table):
     sea = static_fire(_motor(n2o_table), lambda t: 1.6, 1.0, 0.005)[-1]
-    with pytest.warns(ModelWarning, match="clamped"):     # lights at 1 kPa: below the table
+    # lights at 1 kPa: below the table
+    with pytest.warns(ModelWarning, match="outside the table"):
         vac = static_fire(_motor(n2o_table), lambda t: 1.6, 1.0, 0.005,
                           environment=lambda t: 1000.0)[-1]
     at = math.pi / 4 * 0.0298 ** 2
