@@ -11,7 +11,7 @@ from typing import Literal
 from hybrid_sitl.models import estimator as est
 from hybrid_sitl.models.errors import require, require_non_negative, require_positive
 
-__all__ = ["AbortParams", "CountdownParams", "EstimatorParams", "IgnitionParams",
+__all__ = ["AbortParams", "CountdownParams", "EstimatorParams", "IgnitionSequenceParams",
            "MissionParams", "Params", "RecoveryParams"]
 
 
@@ -30,8 +30,10 @@ class CountdownParams:
 
 
 @dataclass(frozen=True, slots=True)
-class IgnitionParams:
-    """Ignition sequence (Stanford Table 1: matches at 0.0 s, valve at 0.3 s) and liftoff.
+class IgnitionSequenceParams:
+    """The flight computer's ignition sequence (Stanford Table 1: matches at 0.0 s, valve
+    at 0.3 s) and lift-off detection (``ignition.*``; the grain's physical ignition is the
+    motor's ``models.ignition.GrainIgnitionParams``).
 
     ``timeout_s`` counts from the valve opening; ``confirm_s`` is how long the chamber
     pressure must stay above the threshold. Liftoff: axial specific force above
@@ -168,7 +170,7 @@ class Params:
     """All flight-computer parameters (nested groups map to nested YAML)."""
 
     countdown: CountdownParams = field(default_factory=CountdownParams)
-    ignition: IgnitionParams = field(default_factory=IgnitionParams)
+    ignition: IgnitionSequenceParams = field(default_factory=IgnitionSequenceParams)
     aborts: AbortParams = field(default_factory=AbortParams)
     recovery: RecoveryParams = field(default_factory=RecoveryParams)
     estimator: EstimatorParams = field(default_factory=EstimatorParams)

@@ -1,4 +1,4 @@
-"""Flight phases, event names, service interlocks and the debounced detector of the FC.
+"""Flight phases, event names and the detectors' building blocks of the flight computer.
 
 Phase values are the ``phase`` constants of ``hybrid_msgs/FlightState`` (PAD=0 ... ABORT=9).
 
@@ -10,6 +10,9 @@ ABORT is entered from ARMED, IGNITION, POWERED or COAST. An abort on the ground 
 An abort in flight keeps ``phase`` = ABORT but the recovery logic runs on the *track* phase
 (COAST -> APOGEE -> DROGUE -> MAIN -> LANDED), so the drogue still opens at apogee (the
 lowest dynamic pressure: the safe moment) and the main at its altitude.
+
+The service interlocks are in ``components.flight_services``, the phase logic in
+``components.flight_sequence``.
 """
 
 from __future__ import annotations
@@ -54,45 +57,6 @@ LANDED = "LANDED"
 ABORT = "ABORT"
 COUNTDOWN_HOLD = "COUNTDOWN_HOLD"
 STATIC_FIRE_COMPLETE = "STATIC_FIRE_COMPLETE"
-
-
-def check_arm(phase: Phase, aborted: bool) -> tuple[bool, str]:
-    """Interlock of /fc/arm: only on the pad, disarmed, never after an abort."""
-    if aborted:
-        return False, "refused: the flight computer has aborted; reset the run to re-arm"
-    if phase != Phase.PAD:
-        return False, f"refused: arm only on the pad (phase is {phase.name})"
-    return True, "armed"
-
-
-def check_disarm(phase: Phase, aborted: bool) -> tuple[bool, str]:
-    """Interlock of /fc/disarm: only when armed and the sequence has not started."""
-    if aborted:
-        return False, "refused: already aborted and safe"
-    if phase != Phase.ARMED:
-        hint = "; use /fc/abort" if phase in ABORTABLE else ""
-        return False, f"refused: disarm only when armed (phase is {phase.name}){hint}"
-    return True, "disarmed"
-
-
-def check_launch(phase: Phase, aborted: bool) -> tuple[bool, str]:
-    """Interlock of /fc/launch: only when armed."""
-    if aborted:
-        return False, "refused: the flight computer has aborted"
-    if phase != Phase.ARMED:
-        return False, f"refused: launch only when armed (phase is {phase.name})"
-    return True, "launch sequence started"
-
-
-def check_abort(phase: Phase, aborted: bool) -> tuple[bool, str]:
-    """Interlock of /fc/abort: from ARMED through COAST (nothing to abort otherwise)."""
-    if aborted:
-        return False, "refused: already aborted"
-    if phase not in ABORTABLE:
-        why = {Phase.PAD: "disarmed on the pad, nothing to abort",
-               Phase.LANDED: "already landed"}.get(phase, "recovery in progress, valve closed")
-        return False, f"refused: {why} (phase is {phase.name})"
-    return True, "abort commanded"
 
 
 class Debounce:

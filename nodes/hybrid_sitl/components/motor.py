@@ -115,7 +115,7 @@ class MotorParams:
     grain: grain_model.GrainParams | None = None
     nozzle: nozzle_model.NozzleParams | None = None
     chamber: chamber_model.ChamberParams = field(default_factory=chamber_model.ChamberParams)
-    ignition: ign.IgnitionParams = field(default_factory=ign.IgnitionParams)
+    ignition: ign.GrainIgnitionParams = field(default_factory=ign.GrainIgnitionParams)
     thermo: ThermoParams = field(default_factory=ThermoParams)
     thrust_curve: ThrustCurveParams = field(default_factory=ThrustCurveParams)
     acs: AcsBankParams = field(default_factory=AcsBankParams)

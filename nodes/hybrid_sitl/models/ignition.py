@@ -15,12 +15,13 @@ from dataclasses import dataclass, replace
 
 from hybrid_sitl.models.errors import require_non_negative, require_positive
 
-__all__ = ["IgnitionParams", "IgnitionState", "command", "advance", "time_to_ignition_s"]
+__all__ = ["GrainIgnitionParams", "IgnitionState", "advance", "command", "time_to_ignition_s"]
 
 
 @dataclass(frozen=True, slots=True)
-class IgnitionParams:
-    """Ignition thresholds and timing."""
+class GrainIgnitionParams:
+    """The physical ignition of the grain: thresholds and timing (the motor's ``ignition.*``;
+    the flight computer's ignition *sequence* is ``IgnitionSequenceParams``)."""
 
     ignition_delay_s: float = 0.1
     min_oxidiser_flow_kg_s: float = 0.01
@@ -42,7 +43,7 @@ class IgnitionState:
     lit: bool = False
     ignition_count: int = 0
 
-    def igniter_burning(self, params: IgnitionParams) -> bool:
+    def igniter_burning(self, params: GrainIgnitionParams) -> bool:
         """True while the igniter is energised and not yet spent."""
         return self.igniter_energised and self.igniter_used_s < params.igniter_burn_time_s
 
@@ -53,7 +54,7 @@ def command(state: IgnitionState, fire: bool) -> IgnitionState:
 
 
 def advance(state: IgnitionState, oxidiser_mass_flow_kg_s: float, can_burn: bool, dt_s: float,
-            params: IgnitionParams) -> IgnitionState:
+            params: GrainIgnitionParams) -> IgnitionState:
     """Advance the ignition state by ``dt_s`` with constant oxidiser flow.
 
     ``can_burn`` is False once the grain is burnt through (no fuel: no flame).
@@ -72,7 +73,7 @@ def advance(state: IgnitionState, oxidiser_mass_flow_kg_s: float, can_burn: bool
 
 
 def time_to_ignition_s(state: IgnitionState, oxidiser_mass_flow_kg_s: float, can_burn: bool,
-                       params: IgnitionParams) -> float:
+                       params: GrainIgnitionParams) -> float:
     """Time [s] until the grain lights if nothing changes (inf if it will not)."""
     if state.lit or not can_burn or not state.igniter_burning(params) \
             or oxidiser_mass_flow_kg_s < params.min_oxidiser_flow_kg_s:

@@ -26,7 +26,7 @@ def high():
     fc = FlightComputer(build(Params, {"estimator": {
         "gravity_model": "constant", "gravity_m_s2": CFG.g_m_s2}}))
     plant, records = fly(fc, CFG, t_end_s=175.0,
-                         stop_when=lambda f, p: f.t_apogee_s is not None and p.v < -20.0)
+                         stop_when=lambda f, p: f.sequence.t_apogee_s is not None and p.v < -20.0)
     return fc, plant, records
 
 

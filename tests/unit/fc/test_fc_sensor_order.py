@@ -28,11 +28,11 @@ def _spied() -> tuple[FlightComputer, list[tuple[str, int, str]]]:
     calls: list[tuple[str, int, str]] = []
 
     def spy(kind: str):
-        return lambda msg: calls.append((kind, msg["header"]["stamp"],
-                                         msg["header"]["frame_id"]))
+        return lambda msg, *flags: calls.append((kind, msg["header"]["stamp"],
+                                                 msg["header"]["frame_id"]))
 
-    fc._on_imu = spy("imu")  # type: ignore[method-assign]
-    fc._on_baro = spy("baro")  # type: ignore[method-assign]
+    fc.estimator.on_imu = spy("imu")  # type: ignore[method-assign]
+    fc.estimator.on_baro = spy("baro")  # type: ignore[method-assign]
     return fc, calls
 
 

@@ -7,7 +7,8 @@ import pytest
 from hybrid_sitl.models import ignition as ign
 from hybrid_sitl.models.errors import ParameterError
 
-P = ign.IgnitionParams(ignition_delay_s=0.1, min_oxidiser_flow_kg_s=0.01, igniter_burn_time_s=2.0)
+P = ign.GrainIgnitionParams(ignition_delay_s=0.1, min_oxidiser_flow_kg_s=0.01,
+                            igniter_burn_time_s=2.0)
 
 
 def _run(state, flow, seconds, dt=0.001, can_burn=True):
@@ -50,6 +51,6 @@ def test_interrupted_exposure_restarts_the_delay():
 
 def test_bad_params():
     with pytest.raises(ParameterError):
-        ign.IgnitionParams(ignition_delay_s=-1.0)
+        ign.GrainIgnitionParams(ignition_delay_s=-1.0)
     with pytest.raises(ParameterError):
-        ign.IgnitionParams(min_oxidiser_flow_kg_s=0.0)
+        ign.GrainIgnitionParams(min_oxidiser_flow_kg_s=0.0)
