@@ -44,6 +44,7 @@ from dataclasses import dataclass
 from functools import lru_cache
 from typing import Literal
 
+from hybrid_sitl.models.earth import G0_M_S2, US76_EARTH_RADIUS_M
 from hybrid_sitl.models.errors import ParameterError, require, require_range
 
 __all__ = [
@@ -98,8 +99,8 @@ US76 = AtmosphereTable(
     sea_level_temperature_k=288.15,
     sea_level_pressure_pa=101_325.0,
     gas_constant_j_kg_k=8.31432 / 28.9644e-3,
-    g0_m_s2=9.80665,
-    earth_radius_m=6_356_766.0,
+    g0_m_s2=G0_M_S2,
+    earth_radius_m=US76_EARTH_RADIUS_M,
 )
 
 ANDERSON_VT = AtmosphereTable(

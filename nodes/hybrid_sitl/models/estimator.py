@@ -47,13 +47,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from hybrid_sitl.models.earth import G0_M_S2, MEAN_EARTH_RADIUS_M, US76_EARTH_RADIUS_M
 from hybrid_sitl.models.errors import require, require_non_negative, require_positive
 
 __all__ = [
     "G0_M_S2",
     "KalmanParams",
     "KalmanState",
-    "EARTH_RADIUS_M",
     "ProcessNoiseTable",
     "VerticalFilter",
     "baro_altitude_variance_m2",
@@ -68,16 +68,14 @@ __all__ = [
     "update_altitude",
 ]
 
-G0_M_S2 = 9.80665
 # US Standard Atmosphere 1976 (NOAA-S/T 76-1562): layer bases in geopotential metres, lapse
-# rates, R* / M0, r0. Tables 4 and 5; eqs 18 (geopotential), 33a/33b (pressure in a layer).
+# rates, R* / M0 (g0 and r0: models.earth). Tables 4 and 5; eqs 18 (geopotential), 33a/33b
+# (pressure in a layer).
 _H_BASE_M = (0.0, 11_000.0, 20_000.0, 32_000.0, 47_000.0, 51_000.0, 71_000.0, 84_852.0)
 _LAPSE_K_M = (-6.5e-3, 0.0, 1.0e-3, 2.8e-3, 0.0, -2.8e-3, -2.0e-3, 0.0)
 _T0_K = 288.15
 _P0_PA = 101_325.0
 _R_J_KG_K = 8.31432 / 28.9644e-3
-_R0_M = 6_356_766.0
-EARTH_RADIUS_M = 6_371_008.8   # IUGG mean radius (the FC's own gravity model)
 
 
 def _layer_bases() -> tuple[tuple[float, ...], tuple[float, ...]]:
@@ -124,7 +122,8 @@ def pressure_altitude_m(pressure_pa: float) -> float:
     solution (``_layer_solution``) made geometric, ``z = r0 h / (r0 - h)`` (US76 eq. 18
     inverted)."""
     h, _ = _layer_solution(pressure_pa)
-    return _R0_M * h / (_R0_M - h)
+    r0 = US76_EARTH_RADIUS_M
+    return r0 * h / (r0 - h)
 
 
 def pressure_altitude_slope_m_pa(pressure_pa: float) -> float:
@@ -133,7 +132,7 @@ def pressure_altitude_slope_m_pa(pressure_pa: float) -> float:
     times ``dz/dh = (r0 / (r0 - h))^2`` (eq. 18). It turns a pressure noise into an
     altitude noise: 0.083 m/Pa at sea level, 5.6 m/Pa at 30 km, 15 km/Pa at 86 km."""
     h, t = _layer_solution(pressure_pa)
-    dz_dh = (_R0_M / (_R0_M - h)) ** 2
+    dz_dh = (US76_EARTH_RADIUS_M / (US76_EARTH_RADIUS_M - h)) ** 2
     return -_R_J_KG_K * t / (G0_M_S2 * float(pressure_pa)) * dz_dh
 
 
@@ -197,9 +196,9 @@ def gravity_at_height_m_s2(pad_gravity_m_s2: float, height_m: float,
                            pad_altitude_asl_m: float = 0.0) -> float:
     """Inverse-square gravity at ``height_m`` above a pad where it is ``pad_gravity_m_s2``:
     ``g = g_pad (r_pad / (r_pad + h))^2`` with ``r_pad`` the Earth's mean radius
-    (``EARTH_RADIUS_M``) plus the pad's altitude. 0.1 % less per 3.2 km; at 1000 km,
-    25 % less: an accelerometer-only coast needs it."""
-    r = EARTH_RADIUS_M + pad_altitude_asl_m
+    (``models.earth.MEAN_EARTH_RADIUS_M``) plus the pad's altitude. 0.1 % less per 3.2 km;
+    at 1000 km, 25 % less: an accelerometer-only coast needs it."""
+    r = MEAN_EARTH_RADIUS_M + pad_altitude_asl_m
     k = r / (r + max(height_m, -0.5 * r))
     return pad_gravity_m_s2 * k * k
 

@@ -2,7 +2,8 @@
 
 - ``constant``: g = g0 (the VT paper's 1-D model and RocketPy's default flat-Earth case).
 - ``inverse_square``: g(z) = g0 (R / (R + z))^2 with z the geometric altitude above mean sea
-  level (US76 eq. 17; the VT paper's geopotential relation assumes the same law).
+  level (US76 eq. 17; the VT paper's geopotential relation assumes the same law); R is
+  ``earth_radius_m``, by default US76's r0 (``models.earth.US76_EARTH_RADIUS_M``).
 
 The vector points along -z of the ENU world frame (down) in both cases. ``potential`` is
 the matching specific potential energy, so that kinetic + potential energy is conserved
@@ -16,12 +17,11 @@ from typing import Literal
 
 import numpy as np
 
+from hybrid_sitl.models.earth import G0_M_S2, US76_EARTH_RADIUS_M
 from hybrid_sitl.models.errors import require, require_range
 
 __all__ = ["G0_M_S2", "GravityParams", "gravity_enu_m_s2", "gravity_m_s2", "potential_j_kg"]
 
-G0_M_S2 = 9.80665              # standard gravity (CGPM 1901; US76)
-EARTH_RADIUS_M = 6_356_766.0   # US76 effective Earth radius r0
 
 
 @dataclass(frozen=True, slots=True)
@@ -30,7 +30,7 @@ class GravityParams:
 
     model: Literal["constant", "inverse_square"] = "constant"
     g0_m_s2: float = G0_M_S2
-    earth_radius_m: float = EARTH_RADIUS_M
+    earth_radius_m: float = US76_EARTH_RADIUS_M
 
     def __post_init__(self) -> None:
         require(self.model in ("constant", "inverse_square"), "model", self.model,

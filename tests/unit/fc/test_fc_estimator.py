@@ -7,6 +7,7 @@ import math
 import numpy as np
 import pytest
 
+from hybrid_sitl.models import earth
 from hybrid_sitl.models import estimator as est
 from hybrid_sitl.models.errors import ParameterError
 
@@ -183,7 +184,7 @@ def test_baro_variance_grows_as_the_air_thins_and_ends() -> None:
 
 
 def test_gravity_falls_with_the_inverse_square() -> None:
-    r = est.EARTH_RADIUS_M
+    r = earth.MEAN_EARTH_RADIUS_M
     assert est.gravity_at_height_m_s2(9.8, 0.0, 1400.0) == 9.8
     assert est.gravity_at_height_m_s2(9.8, r, 0.0) == pytest.approx(9.8 / 4.0, rel=1e-15)
     # 0.1 % per ~3.2 km
