@@ -31,6 +31,7 @@ import numpy as np
 from hybrid_sitl import topics
 from hybrid_sitl.engine.batch import BatchResult, run_batch
 from hybrid_sitl.params import ScenarioError, load_yaml
+from hybrid_sitl.summary import json_safe
 from hybrid_sitl.timebase import ns_to_s
 
 if TYPE_CHECKING:
@@ -270,16 +271,6 @@ def _plot(case: Case, runs: Sequence[RunResult], out_dir: Path) -> Path:
                             data, marks, case.plot_t_max_s)
 
 
-def _json_safe(obj: Any) -> Any:
-    if isinstance(obj, float) and not math.isfinite(obj):
-        return None
-    if isinstance(obj, dict):
-        return {k: _json_safe(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_json_safe(v) for v in obj]
-    return obj
-
-
 def _write_json(case: Case, runs: Sequence[RunResult], out_dir: Path) -> Path:
     path = out_dir / f"{case.name}.json"
     doc = {"case": case.name, "scenario": str(case.scenario), "source": case.source,
@@ -289,7 +280,7 @@ def _write_json(case: Case, runs: Sequence[RunResult], out_dir: Path) -> Path:
                                  "low": c.check.low, "high": c.check.high,
                                  "passed": c.passed} for c in r.checks]}
                     for r in runs]}
-    path.write_text(json.dumps(_json_safe(doc), indent=2, default=str) + "\n")
+    path.write_text(json.dumps(json_safe(doc), indent=2, default=str) + "\n")
     return path
 
 

@@ -65,6 +65,7 @@ import numpy as np
 from hybrid_sitl import topics
 from hybrid_sitl.components import vehicle_messages as msgs
 from hybrid_sitl.components.base import Component, Inputs, Outputs, component_rng
+from hybrid_sitl.components.recovery_stages import DEPLOYED_EVENT, DROGUE, MAIN
 from hybrid_sitl.components.vehicle_params import ThrusterLayout, VehicleParams
 from hybrid_sitl.models import ground
 from hybrid_sitl.models import rigid_body as rb
@@ -80,8 +81,6 @@ from hybrid_sitl.timebase import NS_PER_S, ns_to_s
 
 __all__ = ["ThrusterLayout", "Vehicle", "VehicleParams"]
 
-DROGUE = 1
-MAIN = 2
 _NO_MSG: dict[str, Any] = {}
 Vec3 = tuple[float, float, float]
 
@@ -233,9 +232,8 @@ class Vehicle(Component):
             return
         chute.deploy(t_s)
         self._deployed += 1
-        name = "DROGUE_DEPLOYED" if stage == DROGUE else "MAIN_DEPLOYED"
         pose = self._pose()
-        self._event(name, t_s, pose[2], _norm(pose[3:6]))
+        self._event(DEPLOYED_EVENT[stage], t_s, pose[2], _norm(pose[3:6]))
 
     def _motor_on(self) -> bool:
         """Power-on drag while the motor burns: thrust, and not yet below the burnout

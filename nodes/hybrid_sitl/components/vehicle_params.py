@@ -65,7 +65,7 @@ class VehicleParams:
     mass: MassParams
     aero: AeroParams | None = None
     mode: Literal["6dof", "1dof", "3dof_attitude"] = "6dof"
-    step_s: float = 0.005
+    step_s: float = 0.005   # [s] the bus period, from ``/**``: checked once, by RunParams
     substep_s: float = 0.005
     rail: rail.RailParams = field(default_factory=rail.RailParams)
     gravity: GravityParams = field(default_factory=GravityParams)
@@ -83,7 +83,6 @@ class VehicleParams:
     def __post_init__(self) -> None:
         require(self.mode in ("6dof", "1dof", "3dof_attitude"), "mode", self.mode,
                 "must be '6dof', '1dof' or '3dof_attitude'")
-        require_range("step_s", self.step_s, 1e-5, 1.0)
         require_range("substep_s", self.substep_s, 1e-6, 1.0)
         require_range("burnout_thrust_fraction", self.burnout_thrust_fraction, 0.0, 0.5)
         if self.aero is not None:

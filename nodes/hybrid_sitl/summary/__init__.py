@@ -86,17 +86,18 @@ def summarize(records: Sequence[Record], **run: Any) -> dict[str, Any]:
             continue
         out.update(module.summarize(records, by_topic))
     out.setdefault("events", [])
-    return _no_nan(out)
+    return json_safe(out)
 
 
-def _no_nan(value: Any) -> Any:
-    """NaN (a figure that does not exist in this run) as None, so the JSON is valid."""
-    if isinstance(value, float) and math.isnan(value):
+def json_safe(value: Any) -> Any:
+    """``value`` with every NaN or infinite float (a figure that does not exist in this run)
+    as None, through dicts, lists and tuples (as lists), so that its JSON is valid."""
+    if isinstance(value, float) and not math.isfinite(value):
         return None
     if isinstance(value, dict):
-        return {k: _no_nan(v) for k, v in value.items()}
+        return {k: json_safe(v) for k, v in value.items()}
     if isinstance(value, (list, tuple)):
-        return [_no_nan(v) for v in value]
+        return [json_safe(v) for v in value]
     return value
 
 
