@@ -61,7 +61,7 @@ def test_minimal_fc_flies_phoenix(tmp_path: Path, graph_env: dict) -> None:
     assert abs(events["APOGEE"]["time_s"] - data["apogee_time_s"]) < 2.0
     assert events["APOGEE"]["altitude_m"] == pytest.approx(data["apogee_m"], rel=0.02)
     assert 350.0 < events["MAIN_DEPLOYED"]["altitude_m"] < 457.2
-    assert data["apogee_m"] > 3000.0 and data["landing_speed_m_s"] < 10.0
+    assert data["apogee_m"] > 3000.0 and data["touchdown_speed_m_s"] < 10.0
     assert_no_orphans(graph_env["HYBRID_SITL_TEST_TAG"])
     assert os.path.exists(tmp_path / "bag" / "metadata.yaml")
 
@@ -92,8 +92,8 @@ def test_naive_fc_flight_ends_on_touchdown(tmp_path: Path, graph_env: dict) -> N
     assert data["end_reason"] == "touchdown"
     assert data["fc_landed_time_s"] is None and data["events"] == []
     grace = 5.0   # sim_clock.touchdown_grace_s (default)
-    assert grace <= data["sim_time_s"] - data["landing_time_s"] <= grace + 0.02
-    assert data["apogee_m"] > 3000.0 and data["landing_speed_m_s"] < 10.0
+    assert grace <= data["sim_time_s"] - data["touchdown_time_s"] <= grace + 0.02
+    assert data["apogee_m"] > 3000.0 and data["touchdown_speed_m_s"] < 10.0
     assert sum("late message" in line for line in res.stdout.splitlines()) <= 1
     assert all(isinstance(n, int) for by_topic in data["late_messages"].values()
                for n in by_topic.values())

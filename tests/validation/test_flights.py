@@ -236,7 +236,7 @@ def test_landing_speed_is_the_terminal_speed(path: Path) -> None:
     mass = [r.msg["mass_kg"] for r in res.records if r.topic == topics.MASS][-1]
     cd_s = veh["drogue"]["cd_s_m2"] + veh["main"]["cd_s_m2"]
     v_t = math.sqrt(2.0 * mass * g / (rho * cd_s))
-    landing = res.summary["landing_speed_m_s"]
+    landing = res.summary["touchdown_speed_m_s"]
     assert landing == pytest.approx(v_t, rel=0.03)
     assert landing < 10.0
 

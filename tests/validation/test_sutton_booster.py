@@ -8,7 +8,7 @@ Times below are from the valve opening (our t = 0 is the countdown's; the valve 
   max q                 54.34 kPa at 38.39 s after valve opening, 9.43 km above the pad
                         (10.83 km ASL: just below the 11 km gradient/isothermal boundary,
                         where the paper says its max q lies, Figure 4.11)
-  burnout (5 % thrust)  120.28 s after valve opening, 173.1 km above the pad, 4849 m/s
+  thrust end (5 %)      120.28 s after valve opening, 173.1 km above the pad, 4849 m/s
   apogee                1373 km above the pad at 614.9 s after valve opening
   peak thrust           13.14 MN (Sutton Example 16.4: 3.1 Mlbf = 13.79 MN in vacuum)
 
@@ -64,11 +64,12 @@ def test_report_and_burn(run) -> None:
     motor = [r.msg for r in records if r.topic == topics.MOTOR_STATE]
     print(f"\nmax q {s['max_q_pa'] / 1e3:.2f} kPa at {s['max_q_time_s'] - t_v:.2f} s after "
           f"valve opening, {s['max_q_altitude_m'] / 1e3:.2f} km above the pad")
-    print(f"burnout {s['burnout_time_s'] - t_v:.2f} s, {s['burnout_altitude_m'] / 1e3:.1f} km,"
-          f" {s['burnout_speed_m_s']:.0f} m/s; apogee {s['apogee_m'] / 1e3:.0f} km at "
+    print(f"thrust end {s['thrust_end_time_s'] - t_v:.2f} s, "
+          f"{s['thrust_end_altitude_m'] / 1e3:.1f} km, {s['thrust_end_speed_m_s']:.0f} m/s; "
+          f"apogee {s['apogee_m'] / 1e3:.0f} km at "
           f"{s['apogee_time_s'] - t_v:.1f} s; max Mach {s['max_mach']:.1f}")
     assert feed[-1]["n2o_expelled_kg"] >= 0.995 * LOX_KG
-    assert s["burnout_time_s"] - t_v == pytest.approx(120.0, abs=1.5)
+    assert s["thrust_end_time_s"] - t_v == pytest.approx(120.0, abs=1.5)
     peak = max(m["thrust_n"] for m in motor)
     assert peak == pytest.approx(SUTTON_VACUUM_THRUST_N, rel=0.10)
 
@@ -78,7 +79,7 @@ def test_max_q_near_the_11_km_layer_boundary(run) -> None:
     z_asl = s["launch_altitude_m"] + s["max_q_altitude_m"]
     boundary = R0_M * 11_000.0 / (R0_M - 11_000.0)   # 11 km geopotential, geometric
     assert abs(z_asl - boundary) < 1500.0
-    assert s["max_q_time_s"] < s["burnout_time_s"]
+    assert s["max_q_time_s"] < s["thrust_end_time_s"]
 
 
 def test_peak_ascent_acceleration_at_burnout(run) -> None:
@@ -87,7 +88,7 @@ def test_peak_ascent_acceleration_at_burnout(run) -> None:
            and ns_to_s(r.t_ns) <= s["apogee_time_s"]]
     i = max(range(len(env)), key=lambda k: math.hypot(
         env[k].msg["acceleration_up_m_s2"], env[k].msg["acceleration_east_m_s2"]))
-    assert ns_to_s(env[i].t_ns) == pytest.approx(s["burnout_time_s"], abs=1.0)
+    assert ns_to_s(env[i].t_ns) == pytest.approx(s["thrust_end_time_s"], abs=1.0)
 
 
 def test_mass_closure(run) -> None:

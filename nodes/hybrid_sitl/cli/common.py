@@ -6,6 +6,8 @@ import time
 from pathlib import Path
 from typing import Any
 
+from hybrid_sitl.components.flight_events import detail_words
+
 REPO = Path(__file__).resolve().parents[3]
 
 
@@ -35,10 +37,11 @@ def print_summary(summary: dict[str, Any]) -> None:
         if key not in skip:
             print(f"  {key:<{width}}  {fmt(value)}")
     if summary.get("events"):
-        print("  events:")
+        print("  flight computer events (what it detected; altitude: truth, above the pad):")
         for ev in summary["events"]:
             alt = ev.get("altitude_m") or 0.0
-            print(f"    {ev['time_s']:9.3f} s  {ev['name']:<18} {alt:9.1f} m")
+            words = detail_words(ev.get("detail", ""))
+            print(f"    {ev['time_s']:9.3f} s  {ev['name']:<20} {alt:9.1f} m  {words}".rstrip())
     for key in ("bag", "report"):
         if key in summary:
             print(f"{key}: {summary[key]}")

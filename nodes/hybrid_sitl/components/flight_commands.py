@@ -15,7 +15,7 @@ Every message is canonical as built (every field, Python scalars, a header dict 
 
 from __future__ import annotations
 
-from hybrid_sitl.components import flight_phases as fp
+from hybrid_sitl.components import flight_events as ev
 from hybrid_sitl.components.base import Msg, header
 from hybrid_sitl.topics import FC_EVENTS, IGNITER_CMD, RECOVERY_CMD, VALVE_CMD
 
@@ -38,15 +38,16 @@ class Commands:
         self._sent_igniter: bool | None = None
 
     def emit(self, name: str, detail: str = "") -> None:
-        """Announce an event (``components.flight_phases`` names) at this step."""
+        """Announce an event (``components.flight_events``) at this step."""
         self._events.append((name, detail))
 
-    def set_valve(self, position: float) -> None:
-        """Command the main valve; a change announces VALVE_OPENED or VALVE_CLOSED."""
+    def set_valve(self, position: float, why: str) -> None:
+        """Command the main valve; a change announces VALVE_OPENED or VALVE_CLOSED, saying
+        ``why``."""
         if position != self.valve_position:
             self.valve_position = position
-            self.emit(fp.VALVE_OPENED if position > 0.0 else fp.VALVE_CLOSED,
-                      f"valve set to {position:g}")
+            self.emit(ev.VALVE_OPENED if position > 0.0 else ev.VALVE_CLOSED,
+                      ev.valve(position, why))
 
     def deploy(self, stage: int) -> None:
         """Command a recovery stage (``components.recovery_stages``) at this step."""

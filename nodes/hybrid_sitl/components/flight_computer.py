@@ -18,7 +18,8 @@ Publishes:
   ``fire``: at step 0 (closed, off) and whenever they change.
 - ``/fc/recovery_cmd`` RecoveryCommand ``stage`` (DROGUE=1, MAIN=2): once per deployment
   (nothing at step 0: the message has no "no stage" value).
-- ``/fc/events`` FlightEvent (names in ``components.flight_phases``), ``/fc/state``
+- ``/fc/events`` FlightEvent: ``name`` (``components.flight_events``: what each detects),
+  ``detail`` (what was detected in words, then ``key=value`` figures); ``/fc/state``
   FlightState every step.
 
 Services (``components.flight_services``; the nodes serve them as std_srvs/Trigger from
@@ -44,8 +45,9 @@ Pieces (one module each; this class wires them and builds ``/fc/state``):
   sequence, lift-off, burnout, apogee, recovery, landing, aborts, static fire);
 - ``components.flight_commands.Commands``: valve, igniter and recovery commands and the
   events, published on change;
+- ``components.flight_events``: the event names, what each detects, their details;
 - ``components.flight_services``: the service names and interlocks;
-- ``components.flight_phases``: phases, event names, debounced detectors.
+- ``components.flight_phases``: phases, debounced detectors.
 
 A step: the motion samples go to the estimator (stamp order), the pressure samples to the
 phase logic (over-pressure aborts, ignition), then the phase logic runs its countdown,

@@ -1,4 +1,4 @@
-"""Flight phases, event names and the detectors' building blocks of the flight computer.
+"""Flight phases and the detectors' building blocks of the flight computer.
 
 Phase values are the ``phase`` constants of ``hybrid_msgs/FlightState`` (PAD=0 ... ABORT=9).
 
@@ -11,8 +11,8 @@ An abort in flight keeps ``phase`` = ABORT but the recovery logic runs on the *t
 (COAST -> APOGEE -> DROGUE -> MAIN -> LANDED), so the drogue still opens at apogee (the
 lowest dynamic pressure: the safe moment) and the main at its altitude.
 
-The service interlocks are in ``components.flight_services``, the phase logic in
-``components.flight_sequence``.
+The event names are in ``components.flight_events``, the service interlocks in
+``components.flight_services``, the phase logic in ``components.flight_sequence``.
 """
 
 from __future__ import annotations
@@ -39,25 +39,6 @@ class Phase(IntEnum):
 GROUND_PHASES = frozenset({Phase.PAD, Phase.ARMED, Phase.IGNITION})
 ABORTABLE = frozenset({Phase.ARMED, Phase.IGNITION, Phase.POWERED, Phase.COAST})
 UNDER_CANOPY = frozenset({Phase.DROGUE, Phase.MAIN})
-
-# /fc/events names (FlightEvent.name).
-ARMED = "ARMED"
-DISARMED = "DISARMED"
-LAUNCH_COMMANDED = "LAUNCH_COMMANDED"
-IGNITER_FIRED = "IGNITER_FIRED"
-VALVE_OPENED = "VALVE_OPENED"
-VALVE_CLOSED = "VALVE_CLOSED"
-IGNITION = "IGNITION"
-LAUNCH_DETECTED = "LAUNCH_DETECTED"
-BURNOUT = "BURNOUT"
-APOGEE = "APOGEE"
-DROGUE_DEPLOYED = "DROGUE_DEPLOYED"
-MAIN_DEPLOYED = "MAIN_DEPLOYED"
-LANDED = "LANDED"
-ABORT = "ABORT"
-COUNTDOWN_HOLD = "COUNTDOWN_HOLD"
-STATIC_FIRE_COMPLETE = "STATIC_FIRE_COMPLETE"
-
 
 class Debounce:
     """True once a condition has held continuously for ``hold_s`` (sim time, seconds)."""

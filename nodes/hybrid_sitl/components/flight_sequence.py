@@ -37,6 +37,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
+from hybrid_sitl.components import flight_events as ev
 from hybrid_sitl.components import flight_phases as fp
 from hybrid_sitl.components import flight_services as services
 from hybrid_sitl.components import recovery_stages
@@ -115,15 +116,15 @@ class FlightSequence:
                 and self._commands.valve_position == 0.0)
 
     # ---------------------------------------------------------------- services
-    def arm(self, t_ns: int) -> tuple[bool, str]:
-        """/fc/arm (and the countdown's arm step)."""
+    def arm(self, t_ns: int, by: str = "/fc/arm") -> tuple[bool, str]:
+        """/fc/arm (and the countdown's arm step, ``by`` "the countdown")."""
         ok, msg = services.check_arm(self.track, self.aborted)
         if ok and self.static_fire_done:
             ok, msg = False, "refused: static fire complete; reset the run to fire again"
         if ok:
             self.track = Phase.ARMED
             self.armed = True
-            self._commands.emit(fp.ARMED, "armed on the pad")
+            self._commands.emit(ev.ARMED, f"armed on the pad by {by}")
         return ok, msg
 
     def disarm(self, t_ns: int) -> tuple[bool, str]:
@@ -132,18 +133,20 @@ class FlightSequence:
         if ok:
             self.track = Phase.PAD
             self.armed = False
-            self._commands.emit(fp.DISARMED, "disarmed by command")
+            self._commands.emit(ev.DISARMED, "disarmed by /fc/disarm")
         return ok, msg
 
-    def launch(self, t_ns: int) -> tuple[bool, str]:
-        """/fc/launch (and the countdown's launch step): start the ignition sequence."""
+    def launch(self, t_ns: int, by: str = "/fc/launch") -> tuple[bool, str]:
+        """/fc/launch (and the countdown's launch step, ``by`` "the countdown"): start the
+        ignition sequence."""
         ok, msg = services.check_launch(self.track, self.aborted)
         if ok:
             self.track = Phase.IGNITION
             self.t_sequence_start_s = ns_to_s(t_ns)
-            self._commands.igniter_fire = True
-            self._commands.emit(fp.LAUNCH_COMMANDED, "ignition sequence started")
-            self._commands.emit(fp.IGNITER_FIRED, "igniter energised")
+            ignition, commands = self._ignition_params, self._commands
+            commands.igniter_fire = True
+            commands.emit(ev.LAUNCH_COMMANDED, ev.launch_commanded(by, ignition))
+            commands.emit(ev.IGNITER_FIRED, ev.igniter_fired(ignition))
         return ok, msg
 
     def abort(self, t_ns: int) -> tuple[bool, str]:
@@ -182,7 +185,7 @@ class FlightSequence:
                     and not self.aborted and self._ignition_db.update(lit, ts)):
                 self.t_ignition_s = t
                 self._chamber_peak_pa = self.chamber_pa
-                self._commands.emit(fp.IGNITION, f"chamber pressure {self.chamber_pa:.0f} Pa")
+                self._commands.emit(ev.IGNITION, ev.ignition(ignition, self.chamber_pa))
 
     def step(self, t_ns: int, t: float) -> None:
         """The step's countdown, ignition sequence and flight detectors."""
@@ -198,8 +201,8 @@ class FlightSequence:
         self.aborted = True
         self.abort_reason = reason
         commands = self._commands
-        commands.emit(fp.ABORT, reason)
-        commands.set_valve(0.0)
+        commands.emit(ev.ABORT, reason)
+        commands.set_valve(0.0, "abort")
         commands.igniter_fire = False
         if self.track == Phase.POWERED:
             self.track = Phase.COAST
@@ -212,15 +215,15 @@ class FlightSequence:
         if not self._auto_arm_done and t >= c.arm_time_s - 1e-12:
             self._auto_arm_done = True
             if self.track == Phase.PAD or self.aborted:
-                ok, msg = self.arm(t_ns)
+                ok, msg = self.arm(t_ns, by="the countdown")
                 if not ok:
-                    self._commands.emit(fp.COUNTDOWN_HOLD, f"countdown arm {msg}")
+                    self._commands.emit(ev.COUNTDOWN_HOLD, f"countdown arm {msg}")
         if not self._auto_launch_done and t >= c.launch_time_s - 1e-12:
             self._auto_launch_done = True
             if self.track in (Phase.PAD, Phase.ARMED) or self.aborted:
-                ok, msg = self.launch(t_ns)
+                ok, msg = self.launch(t_ns, by="the countdown")
                 if not ok:
-                    self._commands.emit(fp.COUNTDOWN_HOLD, f"countdown launch {msg}")
+                    self._commands.emit(ev.COUNTDOWN_HOLD, f"countdown launch {msg}")
 
     def _ignition_sequence(self, t: float) -> None:
         """Igniter off after its time, valve open after its delay, no-ignition abort, and
@@ -235,7 +238,8 @@ class FlightSequence:
             if t >= t0 + ignition.valve_delay_s - 1e-12:
                 self._estimator.finish_calibration()
                 self.t_valve_open_s = t
-                commands.set_valve(ignition.valve_open_position)
+                commands.set_valve(ignition.valve_open_position,
+                                   f"{ignition.valve_delay_s:g} s after the igniter")
             return
         if (self.t_ignition_s is None and self.t_liftoff_s is None
                 and t >= self.t_valve_open_s + ignition.timeout_s - 1e-12):
@@ -251,29 +255,36 @@ class FlightSequence:
         burn_end = (mission.static_fire_burn_s > 0.0
                     and t >= self.t_valve_open_s + mission.static_fire_burn_s - 1e-12)
         if burn_end or self._burnout(t, use_accel=False):
-            why = "configured burn end" if burn_end else "chamber pressure fell"
             commands = self._commands
-            commands.emit(fp.BURNOUT, why)
-            commands.set_valve(0.0)
+            if burn_end:
+                why = "configured burn end"
+                commands.emit(ev.BURNOUT, ev.burn_end(mission))
+            else:
+                why = "chamber pressure fell"
+                commands.emit(ev.BURNOUT, ev.liquid_end(mission, self.chamber_pa,
+                                                        self._chamber_peak_pa))
+            commands.set_valve(0.0, why)
             commands.igniter_fire = False
             self.track = Phase.PAD
             self.armed = False
             self.static_fire_done = True
-            commands.emit(fp.STATIC_FIRE_COMPLETE, f"valve closed ({why}); disarmed")
+            commands.emit(ev.STATIC_FIRE_COMPLETE, f"valve closed ({why}); disarmed")
 
-    def _burnout(self, t: float, use_accel: bool) -> bool:
+    def _burnout(self, t: float, use_accel: bool) -> str:
+        """"pressure" or "accel" once a burnout criterion has held (see the module doc),
+        else ""; both detectors see every step."""
         mission = self._mission_params
         if self.t_ignition_s is None and self.t_liftoff_s is None:
-            return False
+            return ""
         t0 = self.t_ignition_s if self.t_ignition_s is not None else self.t_liftoff_s
         if t - t0 < mission.min_burn_s:
-            return False
+            return ""
         low_pc = (math.isfinite(self.chamber_pa) and self._chamber_peak_pa > 0.0
                   and self.chamber_pa < mission.burnout_pressure_fraction * self._chamber_peak_pa)
         by_pc = self._burnout_pressure_db.update(low_pc, t)
         by_acc = use_accel and self._burnout_accel_db.update(
             self._estimator.axial_m_s2 < mission.burnout_accel_m_s2, t)
-        return by_pc or by_acc
+        return "pressure" if by_pc else "accel" if by_acc else ""
 
     def _flight(self, t: float) -> None:
         """The detectors of the current track phase in flight."""
@@ -288,8 +299,8 @@ class FlightSequence:
                 self.t_liftoff_s = t
                 self.track = Phase.POWERED
                 self._apogee_db.reset()
-                why = "axial acceleration" if accel else "altitude"
-                self._commands.emit(fp.LAUNCH_DETECTED, f"by {why}")
+                self._commands.emit(ev.LAUNCH_DETECTED, ev.lift_off(
+                    ignition, accel, kf.altitude_m, estimate.axial_m_s2))
             return
         if track == _POWERED:
             limits = self._abort_params
@@ -298,11 +309,12 @@ class FlightSequence:
                 self._abort(f"tilt {math.degrees(tilt):.1f} deg > "
                             f"{math.degrees(limits.tilt_limit_rad):.1f} deg in powered flight")
                 return
-            if self._burnout(t, use_accel=True):
+            burnout = self._burnout(t, use_accel=True)
+            if burnout:
                 self.track = Phase.COAST
-                self._commands.emit(fp.BURNOUT, f"at estimated altitude {kf.altitude_m:.1f} m")
+                self._commands.emit(ev.BURNOUT, self._burnout_detail(burnout))
             elif self._apogee_db.update(kf.vertical_velocity_m_s <= 0.0, t):
-                self._commands.emit(fp.BURNOUT, "inferred at apogee")
+                self._commands.emit(ev.BURNOUT, ev.burnout_at_apogee(kf.altitude_m))
                 self._enter_apogee(t)
             return
         if track == _COAST:
@@ -323,6 +335,14 @@ class FlightSequence:
         if self.track in fp.UNDER_CANOPY:
             self._landing(t)
 
+    def _burnout_detail(self, criterion: str) -> str:
+        mission, estimate = self._mission_params, self._estimator
+        altitude_m = estimate.filter.altitude_m
+        if criterion == "pressure":
+            return ev.liquid_end(mission, self.chamber_pa, self._chamber_peak_pa,
+                                 altitude_m=altitude_m)
+        return ev.low_acceleration(mission, estimate.axial_m_s2, altitude_m)
+
     def _landing(self, t: float) -> None:
         recovery, estimate = self._recovery_params, self._estimator
         at_rest = self._landed_db.update(
@@ -333,26 +353,27 @@ class FlightSequence:
             self.track = Phase.LANDED
             self.armed = False
             commands = self._commands
-            commands.set_valve(0.0)
+            commands.set_valve(0.0, "landed")
             commands.igniter_fire = False
-            commands.emit(fp.LANDED, f"at estimated altitude {estimate.filter.altitude_m:.1f} m")
+            commands.emit(ev.LANDED, ev.landed(recovery, estimate.filter.altitude_m, slope))
 
     def _enter_apogee(self, t: float) -> None:
         self.track = Phase.APOGEE
         self.t_apogee_s = t
-        self._commands.emit(fp.APOGEE, "estimated apogee "
-                            f"{self._estimator.apogee_estimate_m:.1f} m above the pad")
+        self._commands.emit(ev.APOGEE, ev.apogee(self._recovery_params,
+                                                 self._estimator.apogee_estimate_m))
         if self._recovery_params.drogue_delay_s == 0.0:
             self._deploy(recovery_stages.DROGUE, t)
             self.track = Phase.DROGUE
 
     def _deploy(self, stage: int, t: float) -> None:
         self._commands.deploy(stage)
-        where = f"at estimated altitude {self._estimator.filter.altitude_m:.1f} m"
+        recovery, kf = self._recovery_params, self._estimator.filter
+        altitude_m, velocity_m_s = kf.altitude_m, kf.vertical_velocity_m_s
         if stage == recovery_stages.DROGUE:
             self.drogue_deployed = True
             self.t_drogue_s = t
-            self._commands.emit(fp.DROGUE_DEPLOYED, where)
+            self._commands.emit(ev.DROGUE_DEPLOYED, ev.drogue(recovery, altitude_m, velocity_m_s))
         else:
             self.main_deployed = True
-            self._commands.emit(fp.MAIN_DEPLOYED, where)
+            self._commands.emit(ev.MAIN_DEPLOYED, ev.main(recovery, altitude_m, velocity_m_s))

@@ -6,7 +6,7 @@ commands these stages, the vehicle deploys them and the summary reports them.
 
 from __future__ import annotations
 
-from hybrid_sitl.components.flight_phases import DROGUE_DEPLOYED, MAIN_DEPLOYED
+from hybrid_sitl.components.flight_events import DROGUE_DEPLOYED, MAIN_DEPLOYED
 from hybrid_sitl.messages import constants
 
 __all__ = ["DEPLOYED_EVENT", "DROGUE", "MAIN", "STAGE_OF_EVENT"]

@@ -110,8 +110,8 @@ def _flight(fig: Figure, records: Sequence[Record], summary: dict[str, Any]) -> 
         f"{name}: apogee {_fmt(summary.get('apogee_m'), 'm')} (FC estimate "
         f"{_fmt(summary.get('fc_apogee_estimate_m'), 'm')}), max speed "
         f"{_fmt(summary.get('max_speed_m_s'), 'm/s')}, peak thrust "
-        f"{_fmt(summary.get('peak_thrust_n'), 'N')}, landing "
-        f"{_fmt(summary.get('landing_speed_m_s'), 'm/s', '.1f')}", fontsize=10)
+        f"{_fmt(summary.get('peak_thrust_n'), 'N')}, touchdown "
+        f"{_fmt(summary.get('touchdown_speed_m_s'), 'm/s', '.1f')}", fontsize=10)
 
 
 def _static_fire(fig: Figure, records: Sequence[Record], summary: dict[str, Any]) -> None:

@@ -1,10 +1,15 @@
 """Flight-computer summary: its events with the true altitude then, and its apogee estimate.
 
 Keys:
-- ``events``: one ``{name, time_s, altitude_m}`` per ``/fc/events`` message, in order;
-  ``time_s`` is the event's stamp, ``altitude_m`` the TRUE height above the pad at that time,
-  linearly interpolated in the recorded ``/vehicle/odom`` pose z (clamped to the first/last
-  sample; 0 when no odometry was recorded, e.g. a static fire).
+- ``events``: one ``{name, time_s, altitude_m, detail}`` per ``/fc/events`` message, in
+  order: what the flight computer detected or did (the names and their meanings are in
+  hybrid_msgs/FlightEvent.msg), ``time_s`` the event's stamp, ``altitude_m`` the TRUE height
+  above the pad at that time, linearly interpolated in the recorded ``/vehicle/odom`` pose z
+  (clamped to the first/last sample; 0 when no odometry was recorded, e.g. a static fire),
+  ``detail`` the event's own text (what was detected, then ``key=value`` figures). The
+  vehicle's truth events are the figures of ``summary.vehicle`` (``thrust_end_time_s``,
+  ``touchdown_time_s``, ...): the flight computer's BURNOUT is the end of the liquid phase
+  it saw in the chamber pressure, not the end of thrust.
 - ``fc_apogee_estimate_m``: the FC's apogee estimate (``apogee_altitude_m`` of the last
   ``/fc/state``) once it has reported APOGEE, else None.
 - ``fc_final_phase``: name of the last published phase; ``fc_abort_reason``: the reason of
@@ -21,14 +26,14 @@ from typing import Any
 
 import numpy as np
 
-from hybrid_sitl.components.flight_phases import APOGEE, Phase
+from hybrid_sitl.components.flight_events import ABORT, APOGEE, LANDED
+from hybrid_sitl.components.flight_phases import Phase
 from hybrid_sitl.engine.record import Record
 from hybrid_sitl.summary import float_column, messages, topic_records
 from hybrid_sitl.timebase import ns_to_s
 from hybrid_sitl.topics import FC_EVENTS, FC_STATE, ODOM, SIM_EVENTS
 
 REQUIRES = (FC_EVENTS, FC_STATE, SIM_EVENTS)
-LANDED = "LANDED"
 
 
 def _stamp_ns(record: Record) -> int:
@@ -63,15 +68,15 @@ def summarize(records: Sequence[Record],
     fc_events = topic_records(records, by_topic, FC_EVENTS)
     times = [ns_to_s(_stamp_ns(r)) for r in fc_events]
     alts = true_altitude_m(topic_records(records, by_topic, ODOM), times)
-    events = [{"name": str(r.msg["name"]), "time_s": t, "altitude_m": z}
+    events = [{"name": str(r.msg["name"]), "time_s": t, "altitude_m": z,
+               "detail": str(r.msg.get("detail", ""))}
               for r, t, z in zip(fc_events, times, alts, strict=True)]
     states = topic_records(records, by_topic, FC_STATE)
     last = states[-1].msg if states else None
     apogee = None
     if last is not None and any(e["name"] == APOGEE for e in events):
         apogee = float(last["apogee_altitude_m"])
-    abort_reason = next((str(r.msg.get("detail", "")) for r in fc_events
-                         if r.msg["name"] == "ABORT"), None)
+    abort_reason = next((e["detail"] for e in events if e["name"] == ABORT), None)
     landed = next((e["time_s"] for e in events if e["name"] == LANDED), None)
     return {
         "events": events,

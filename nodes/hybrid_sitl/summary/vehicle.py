@@ -14,12 +14,20 @@ Definitions (heights are the CG's, above the pad unless named ``..._asl``):
 - ``max_speed_m_s`` (odometry), ``max_mach``, ``max_acceleration_m_s2`` (magnitude of the
   CG acceleration): sample maxima over the flight (these peak at burnout, a kink, where a
   parabola would overshoot).
-- ``rail_exit_speed_m_s``, ``burnout_*``, ``landing_*``: from the RAIL_EXIT, BURNOUT and
-  TOUCHDOWN events (burnout: the main-motor thrust fell to ``burnout_thrust_fraction`` of
-  its peak; the state is the one at that motor message's time).
+- ``rail_exit_speed_m_s``: the CG speed when the vehicle left the rail (RAIL_EXIT).
+- ``thrust_end_time_s``, ``thrust_end_altitude_m``, ``thrust_end_speed_m_s``: when the
+  main-motor thrust fell to the vehicle's ``burnout_thrust_fraction`` of its peak (the
+  vehicle's truth BURNOUT event; the state is the one at that motor message's time). Not
+  the flight computer's BURNOUT, which is what it detected (the end of the liquid phase in
+  the chamber pressure, or a low axial acceleration): see its event's ``detail``.
+- ``touchdown_time_s``, ``touchdown_speed_m_s``, ``touchdown_distance_m`` (horizontal, from
+  the pad): the vehicle's ground contact (its truth TOUCHDOWN event); the flight computer's
+  LANDED, when it saw itself at rest, is ``fc_landed_time_s`` (``summary.flight``).
 - ``min_static_margin_cal``: the smallest static margin between rail exit and apogee.
 - ``parachute_deployments``: ``{stage, time_s, altitude_m}`` per deployed canopy (stage 1
   drogue, 2 main, as hybrid_msgs/RecoveryCommand), at the command's time.
+Figures from the vehicle's truth events read their ``key=value`` details
+(:func:`parse_detail`).
 Figures that a run did not reach are None.
 """
 
@@ -32,13 +40,13 @@ from operator import add
 from typing import Any
 
 from hybrid_sitl import topics
+from hybrid_sitl.components.recovery_stages import STAGE_OF_EVENT
 from hybrid_sitl.engine.record import Record
-from hybrid_sitl.summary import column, float_column, messages, times_s, topic_records
+from hybrid_sitl.summary import column, float_column, json_safe, messages, times_s, topic_records
 
 __all__ = ["REQUIRES", "parse_detail", "summarize"]
 
 REQUIRES = (topics.ENVIRONMENT,)
-_STAGES = {"DROGUE_DEPLOYED": 1, "MAIN_DEPLOYED": 2}
 
 
 def parse_detail(detail: str) -> dict[str, float]:
@@ -87,10 +95,6 @@ def _norms(x: Iterable[float], y: Iterable[float], z: Iterable[float]) -> list[f
                                            map(pow, y, repeat(2))), map(pow, z, repeat(2)))))
 
 
-def _finite(x: float | None) -> float | None:
-    return None if x is None or not math.isfinite(x) else float(x)
-
-
 def summarize(records: Sequence[Record],
               by_topic: Mapping[str, Sequence[Record]] | None = None) -> dict[str, Any]:
     """The vehicle figures of a run (module docstring for the definitions).
@@ -106,8 +110,8 @@ def summarize(records: Sequence[Record],
         kv = parse_detail(r.msg.get("detail", ""))
         name = r.msg.get("name", "")
         events.setdefault(name, kv)
-        if name in _STAGES:
-            deployments.append({"stage": _STAGES[name], "time_s": kv.get("t_s"),
+        if name in STAGE_OF_EVENT:
+            deployments.append({"stage": STAGE_OF_EVENT[name], "time_s": kv.get("t_s"),
                                 "altitude_m": kv.get("altitude_m")})
     out: dict[str, Any] = {"parachute_deployments": deployments}
     if not env:
@@ -150,10 +154,10 @@ def summarize(records: Sequence[Record],
 
     rail_exit = events.get("RAIL_EXIT", {})
     out["rail_exit_speed_m_s"] = rail_exit.get("speed_m_s")
-    burnout = events.get("BURNOUT", {})
-    out["burnout_time_s"] = burnout.get("t_s")
-    out["burnout_altitude_m"] = burnout.get("altitude_m")
-    out["burnout_speed_m_s"] = burnout.get("speed_m_s")
+    thrust_end = events.get("BURNOUT", {})
+    out["thrust_end_time_s"] = thrust_end.get("t_s")
+    out["thrust_end_altitude_m"] = thrust_end.get("altitude_m")
+    out["thrust_end_speed_m_s"] = thrust_end.get("speed_m_s")
 
     t_exit = rail_exit.get("t_s", math.inf)
     t_end = t_apogee if t_apogee is not None else math.inf
@@ -162,7 +166,7 @@ def summarize(records: Sequence[Record],
     out["min_static_margin_cal"] = min(margins) if margins else None
 
     touchdown = events.get("TOUCHDOWN", {})
-    out["landing_time_s"] = touchdown.get("t_s")
-    out["landing_speed_m_s"] = touchdown.get("speed_m_s")
-    out["landing_distance_m"] = touchdown.get("distance_m")
-    return {k: (_finite(v) if isinstance(v, float) else v) for k, v in out.items()}
+    out["touchdown_time_s"] = touchdown.get("t_s")
+    out["touchdown_speed_m_s"] = touchdown.get("speed_m_s")
+    out["touchdown_distance_m"] = touchdown.get("distance_m")
+    return json_safe(out)

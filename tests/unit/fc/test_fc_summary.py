@@ -44,7 +44,8 @@ def test_event_altitude_is_interpolated_truth() -> None:
 
 
 def test_registered_in_the_run_summary() -> None:
-    recs = [_event(1_000_000_000, "ARMED"), _state(1_000_000_000, 1, 0.0)]
+    recs = [_event(1_000_000_000, "ARMED", "armed on the pad"), _state(1_000_000_000, 1, 0.0)]
     s = summarize_all(recs)
-    assert s["events"] == [{"name": "ARMED", "time_s": 1.0, "altitude_m": 0.0}]
+    assert s["events"] == [{"name": "ARMED", "time_s": 1.0, "altitude_m": 0.0,
+                            "detail": "armed on the pad"}]
     assert s["fc_final_phase"] == "ARMED"

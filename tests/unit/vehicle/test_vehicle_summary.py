@@ -71,9 +71,9 @@ def test_events_become_figures() -> None:
     ]
     s = summarize(recs)
     assert s["rail_exit_speed_m_s"] == 25.5
-    assert (s["burnout_time_s"], s["burnout_altitude_m"], s["burnout_speed_m_s"]) == (
+    assert (s["thrust_end_time_s"], s["thrust_end_altitude_m"], s["thrust_end_speed_m_s"]) == (
         1.5, 55.0, 120.0)
-    assert (s["landing_time_s"], s["landing_speed_m_s"], s["landing_distance_m"]) == (
+    assert (s["touchdown_time_s"], s["touchdown_speed_m_s"], s["touchdown_distance_m"]) == (
         19.99, 5.5, 5.0)
     assert s["parachute_deployments"] == [{"stage": 1, "time_s": 2.6, "altitude_m": 61.5},
                                           {"stage": 2, "time_s": 9.0, "altitude_m": 30.0}]
