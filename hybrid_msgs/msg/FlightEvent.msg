@@ -13,10 +13,11 @@
 #   IGNITION             chamber pressure held above the ignition threshold (grain lit)
 #   LAUNCH_DETECTED      lift-off: axial specific force held above a threshold, or the
 #                        estimated altitude above one
-#   BURNOUT              the flight computer's end of the burn: the end of the liquid phase
-#                        seen in the chamber pressure (below a fraction of its peak), or a
-#                        low axial specific force, or inferred at apogee; the vapour phase
-#                        burns on, so it is NOT the end of thrust (the vehicle's BURNOUT)
+#   BURNOUT              the end of the burn as the sensors show it: chamber pressure below
+#                        a fraction of its peak, or a low axial specific force, or inferred
+#                        at apogee (detail says which); with N2O the end of the liquid
+#                        phase: the vapour burns on, so it is NOT the end of thrust (the
+#                        vehicle's BURNOUT)
 #   APOGEE               estimated vertical velocity held at or below zero
 #   DROGUE_DEPLOYED      drogue commanded (at apogee plus its delay)
 #   MAIN_DEPLOYED        main commanded (estimated altitude below its height, descending)

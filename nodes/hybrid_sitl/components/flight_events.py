@@ -8,10 +8,13 @@ the pairs (``summary.vehicle.parse_detail``; :func:`detail_words` keeps the word
 vehicle's truth events on /sim/events (RAIL_EXIT, BURNOUT, APOGEE, DROGUE_DEPLOYED,
 MAIN_DEPLOYED, TOUCHDOWN) carry only pairs.
 
-The flight computer's BURNOUT is the end of the liquid phase seen in the chamber pressure
-(or a low axial acceleration, or inferred at apogee): the vapour phase burns on at lower
-pressure, so it comes well before the vehicle's truth BURNOUT (thrust below a fraction of
-its peak; the summary's ``thrust_end_time_s``).
+The flight computer's BURNOUT is the end of the burn as its sensors show it: the chamber
+pressure below ``mission.burnout_pressure_fraction`` of its peak, or in flight the axial
+specific force below ``mission.burnout_accel_m_s2``, or inferred at apogee; its detail
+says which. With an N2O feed and the default fraction (0.4) that is the end of the liquid
+phase, when thrust and chamber pressure drop and the vapour burns on at lower pressure;
+the vehicle's truth BURNOUT (thrust below a fraction of its peak, the summary's
+``thrust_end_time_s``) comes at the end of that tail (Phoenix-1A: 16.1 s and 26.4 s).
 """
 
 from __future__ import annotations
@@ -31,9 +34,9 @@ VALVE_OPENED = "VALVE_OPENED"          # main valve commanded open (sequence)
 VALVE_CLOSED = "VALVE_CLOSED"          # main valve commanded closed (abort, burn end, landed)
 IGNITION = "IGNITION"                  # chamber pressure held above the ignition threshold
 LAUNCH_DETECTED = "LAUNCH_DETECTED"    # lift-off: axial acceleration or estimated altitude
-BURNOUT = "BURNOUT"                    # end of the liquid phase (chamber pressure), low axial
-#                                        acceleration, or inferred at apogee: NOT the end of
-#                                        thrust (the vehicle's truth BURNOUT)
+BURNOUT = "BURNOUT"                    # chamber pressure fell or axial acceleration low (the
+#                                        end of an N2O liquid phase), or inferred at apogee:
+#                                        NOT the end of thrust (the vehicle's truth BURNOUT)
 APOGEE = "APOGEE"                      # estimated vertical velocity held at or below 0
 DROGUE_DEPLOYED = "DROGUE_DEPLOYED"    # drogue commanded (apogee plus its delay)
 MAIN_DEPLOYED = "MAIN_DEPLOYED"        # main commanded (estimated altitude, descending)
@@ -93,14 +96,13 @@ def lift_off(ignition: IgnitionSequenceParams, by_accel: bool, altitude_m: float
                         axial_accel_m_s2=axial_accel_m_s2)
 
 
-def liquid_end(mission: MissionParams, chamber_pressure_pa: float, peak_pa: float,
-               **figures: float) -> str:
-    """BURNOUT by the chamber pressure: the end of the liquid phase."""
+def low_chamber_pressure(mission: MissionParams, chamber_pressure_pa: float, peak_pa: float,
+                         **figures: float) -> str:
+    """BURNOUT by the chamber pressure."""
     return event_detail(
-        f"end of the liquid phase: chamber pressure below "
-        f"{mission.burnout_pressure_fraction:.0%} of its peak for {mission.burnout_hold_s:g} s"
-        " (the vapour burns on: not the end of thrust)",
-        chamber_pressure_pa=chamber_pressure_pa, peak_chamber_pressure_pa=peak_pa, **figures)
+        f"chamber pressure below {mission.burnout_pressure_fraction:.0%} of its peak for "
+        f"{mission.burnout_hold_s:g} s", chamber_pressure_pa=chamber_pressure_pa,
+        peak_chamber_pressure_pa=peak_pa, **figures)
 
 
 def low_acceleration(mission: MissionParams, axial_accel_m_s2: float,

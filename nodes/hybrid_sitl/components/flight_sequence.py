@@ -13,8 +13,9 @@ services (``components.flight_services`` interlocks):
 - lift-off: axial specific force above ``launch_accel_m_s2`` for ``launch_hold_s`` or
   estimated altitude above ``launch_altitude_m``;
 - burnout (``mission.*``): chamber pressure below ``burnout_pressure_fraction`` of its
-  peak (the end of the liquid phase), or in flight axial specific force below
-  ``burnout_accel_m_s2``, for ``burnout_hold_s``, at least ``min_burn_s`` after ignition;
+  peak, or in flight axial specific force below ``burnout_accel_m_s2``, for
+  ``burnout_hold_s``, at least ``min_burn_s`` after ignition (with N2O and the default
+  fraction: the end of the liquid phase, not of thrust; ``components.flight_events``);
 - apogee: estimated vertical velocity <= 0 for ``recovery.apogee_hold_s``; drogue at
   apogee plus ``drogue_delay_s``; main at ``main_altitude_m`` while descending, at least
   ``main_min_delay_s`` after the drogue; landed: at rest (|specific force| within
@@ -261,8 +262,8 @@ class FlightSequence:
                 commands.emit(ev.BURNOUT, ev.burn_end(mission))
             else:
                 why = "chamber pressure fell"
-                commands.emit(ev.BURNOUT, ev.liquid_end(mission, self.chamber_pa,
-                                                        self._chamber_peak_pa))
+                commands.emit(ev.BURNOUT, ev.low_chamber_pressure(
+                    mission, self.chamber_pa, self._chamber_peak_pa))
             commands.set_valve(0.0, why)
             commands.igniter_fire = False
             self.track = Phase.PAD
@@ -339,8 +340,8 @@ class FlightSequence:
         mission, estimate = self._mission_params, self._estimator
         altitude_m = estimate.filter.altitude_m
         if criterion == "pressure":
-            return ev.liquid_end(mission, self.chamber_pa, self._chamber_peak_pa,
-                                 altitude_m=altitude_m)
+            return ev.low_chamber_pressure(mission, self.chamber_pa, self._chamber_peak_pa,
+                                           altitude_m=altitude_m)
         return ev.low_acceleration(mission, estimate.axial_m_s2, altitude_m)
 
     def _landing(self, t: float) -> None:

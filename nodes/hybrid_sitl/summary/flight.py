@@ -8,8 +8,8 @@ Keys:
   (clamped to the first/last sample; 0 when no odometry was recorded, e.g. a static fire),
   ``detail`` the event's own text (what was detected, then ``key=value`` figures). The
   vehicle's truth events are the figures of ``summary.vehicle`` (``thrust_end_time_s``,
-  ``touchdown_time_s``, ...): the flight computer's BURNOUT is the end of the liquid phase
-  it saw in the chamber pressure, not the end of thrust.
+  ``touchdown_time_s``, ...): the flight computer's BURNOUT is a chamber pressure fall or a
+  low axial acceleration (with N2O the end of the liquid phase), not the end of thrust.
 - ``fc_apogee_estimate_m``: the FC's apogee estimate (``apogee_altitude_m`` of the last
   ``/fc/state``) once it has reported APOGEE, else None.
 - ``fc_final_phase``: name of the last published phase; ``fc_abort_reason``: the reason of

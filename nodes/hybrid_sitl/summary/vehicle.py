@@ -18,8 +18,9 @@ Definitions (heights are the CG's, above the pad unless named ``..._asl``):
 - ``thrust_end_time_s``, ``thrust_end_altitude_m``, ``thrust_end_speed_m_s``: when the
   main-motor thrust fell to the vehicle's ``burnout_thrust_fraction`` of its peak (the
   vehicle's truth BURNOUT event; the state is the one at that motor message's time). Not
-  the flight computer's BURNOUT, which is what it detected (the end of the liquid phase in
-  the chamber pressure, or a low axial acceleration): see its event's ``detail``.
+  the flight computer's BURNOUT, which is what its sensors showed (a chamber pressure fall
+  or a low axial acceleration: with N2O the end of the liquid phase, seconds earlier):
+  see its event's ``detail``.
 - ``touchdown_time_s``, ``touchdown_speed_m_s``, ``touchdown_distance_m`` (horizontal, from
   the pad): the vehicle's ground contact (its truth TOUCHDOWN event); the flight computer's
   LANDED, when it saw itself at rest, is ``fc_landed_time_s`` (``summary.flight``).

@@ -68,15 +68,14 @@ def test_ignition_and_lift_off_figures_pass_their_thresholds(flight) -> None:
                                               abs=1e-6)
 
 
-def test_burnout_names_the_end_of_the_liquid_phase_or_the_acceleration(flight) -> None:
+def test_burnout_names_the_pressure_fall_or_the_acceleration(flight) -> None:
     """The toy's chamber pressure and thrust stop together; whichever criterion held, the
     detail names it and its figures are below its threshold."""
     params, _, events, states = flight
     burnout = events["BURNOUT"]
     fig = _figures(burnout)
     assert fig["altitude_m"] == pytest.approx(states[burnout.t_ns]["altitude_m"], rel=REL)
-    if burnout.msg["detail"].startswith("end of the liquid phase"):
-        assert "not the end of thrust" in burnout.msg["detail"]
+    if burnout.msg["detail"].startswith("chamber pressure below 40% of its peak for 0.1 s"):
         assert fig["chamber_pressure_pa"] < (params.mission.burnout_pressure_fraction
                                              * fig["peak_chamber_pressure_pa"])
     else:
@@ -101,12 +100,12 @@ def test_recovery_figures(flight) -> None:
     assert abs(landed["baro_slope_m_s"]) < params.recovery.landed_speed_m_s
 
 
-def test_static_fire_burnout_is_the_end_of_the_liquid_phase() -> None:
+def test_static_fire_burnout_by_chamber_pressure() -> None:
     fc = FlightComputer(build(Params, {"mission": {"kind": "static_fire"}}))
     _, records = fly(fc, ToyConfig(on_stand=True, burn_s=4.0), t_end_s=12.0)
     burnout = next(r for r in records if r.topic == FC_EVENTS and r.msg["name"] == "BURNOUT")
-    assert burnout.msg["detail"].startswith(
-        "end of the liquid phase: chamber pressure below 40% of its peak for 0.1 s")
+    assert ev.detail_words(burnout.msg["detail"]) == (
+        "chamber pressure below 40% of its peak for 0.1 s")
     fig = _figures(burnout)
     assert fig["chamber_pressure_pa"] < 0.4 * fig["peak_chamber_pressure_pa"]
     assert fig["peak_chamber_pressure_pa"] > 20e5
@@ -137,8 +136,9 @@ def test_detail_round_trip() -> None:
 def test_cli_prints_the_words(capsys) -> None:
     print_summary({"scenario": "x", "events": [
         {"name": "BURNOUT", "time_s": 16.14, "altitude_m": 1834.3,
-         "detail": ev.event_detail("end of the liquid phase", chamber_pressure_pa=4e5)}]})
+         "detail": ev.event_detail("chamber pressure below 40% of its peak",
+                                   chamber_pressure_pa=4e5)}]})
     out = capsys.readouterr().out
     line = next(ln for ln in out.splitlines() if "BURNOUT" in ln)
-    assert line.split() == ["16.140", "s", "BURNOUT", "1834.3", "m", "end", "of", "the",
-                            "liquid", "phase"]
+    assert line.split() == ["16.140", "s", "BURNOUT", "1834.3", "m", "chamber", "pressure",
+                            "below", "40%", "of", "its", "peak"]
