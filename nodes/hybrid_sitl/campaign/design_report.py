@@ -21,7 +21,7 @@ from hybrid_sitl.campaign.results import columns, write_tables
 __all__ = ["write_outputs"]
 
 _SHOWN = ("apogee_m", "max_q_pa", "max_acceleration_m_s2", "max_speed_m_s",
-          "rail_exit_speed_m_s", "total_impulse_ns", "burnout_time_s")
+          "rail_exit_speed_m_s", "total_impulse_n_s", "thrust_end_time_s")
 
 
 def _figures(design: Design, row: Mapping[str, Any]) -> dict[str, float | None]:

@@ -44,9 +44,9 @@ __all__ = ["Campaign", "STAT_FIGURES", "finish", "prepare", "run", "summary_line
 
 STAT_FIGURES = ("apogee_m", "apogee_time_s", "max_q_pa", "max_acceleration_m_s2",
                 "max_speed_m_s", "max_mach", "rail_exit_speed_m_s", "min_static_margin_cal",
-                "landing_distance_m", "landing_east_m", "landing_north_m", "landing_speed_m_s",
-                "fc_apogee_estimate_m", "total_impulse_ns", "peak_thrust_n")
-SENSITIVITY_OUTPUTS = ("apogee_m", "landing_distance_m")
+                "touchdown_distance_m", "touchdown_east_m", "touchdown_north_m", "touchdown_speed_m_s",
+                "fc_apogee_estimate_m", "total_impulse_n_s", "peak_thrust_n")
+SENSITIVITY_OUTPUTS = ("apogee_m", "touchdown_distance_m")
 # what a resumed campaign must share with the log (runs may grow)
 _SAME = ("scenario_digest", "dispersions_digest", "seed", "engine", "t_end_s", "end_on")
 
@@ -179,7 +179,7 @@ def finish(c: Campaign, out: Path) -> list[dict[str, Any]]:
 
 def summary_lines(rows: Sequence[dict[str, Any]], out: Path) -> list[str]:
     """What the CLI prints at the end: the key statistics and where the results went."""
-    stats = statistics(rows, ("apogee_m", "max_q_pa", "landing_distance_m"))
+    stats = statistics(rows, ("apogee_m", "max_q_pa", "touchdown_distance_m"))
     lines = [f"  {name:<20} mean {s['mean']:10.4g}  std {s['std']:9.3g}  "
              f"p5 {s['p5']:10.4g}  p95 {s['p95']:10.4g}" for name, s in stats.items()]
     lines.append(f"results: {out / 'results.csv'}")

@@ -71,7 +71,7 @@ def apogee_histogram(rows: Sequence[Mapping[str, Any]], path: Path, title: str) 
 
 def landing_scatter(rows: Sequence[Mapping[str, Any]], path: Path, title: str) -> Path | None:
     """Landing points with the 1-2-3 sigma ellipses."""
-    east, north = numeric(rows, "landing_east_m"), numeric(rows, "landing_north_m")
+    east, north = numeric(rows, "touchdown_east_m"), numeric(rows, "touchdown_north_m")
     ok = np.isfinite(east) & np.isfinite(north)
     if not ok.any():
         return None

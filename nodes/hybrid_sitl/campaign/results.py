@@ -4,8 +4,8 @@ finish, so an interrupted campaign keeps them), the table written from it
 the report shows.
 
 Columns: ``run``, ``seed``, ``status``, ``error``, the sampled inputs (dotted paths and
-``wind.*``), the summary figures (``apogee_m``, ``max_q_pa``, ``landing_distance_m``,
-``landing_east_m``, ``landing_north_m``, ``events``, ``fc_apogee_estimate_m``, ...) and
+``wind.*``), the summary figures (``apogee_m``, ``max_q_pa``, ``touchdown_distance_m``,
+``touchdown_east_m``, ``touchdown_north_m``, ``events``, ``fc_apogee_estimate_m``, ...) and
 ``wall_s``; one row per run, in run order. A figure a run does not have is empty.
 """
 

@@ -13,7 +13,7 @@ from hybrid_sitl.params import ScenarioError
     ("max_acceleration_m_s2<150", "max_acceleration_m_s2", "<", 150.0),
     (" rail_exit_speed_m_s >= 20.5 ", "rail_exit_speed_m_s", ">=", 20.5),
     ("max_q_pa<=4.5e4", "max_q_pa", "<=", 45000.0),
-    ("landing_east_m>-1e3", "landing_east_m", ">", -1000.0),
+    ("touchdown_east_m>-1e3", "touchdown_east_m", ">", -1000.0),
 ])
 def test_constraints_parse(text: str, figure: str, op: str, limit: float) -> None:
     c = parse_constraint(text)

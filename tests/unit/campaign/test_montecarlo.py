@@ -97,8 +97,8 @@ def test_tables_plots_and_report(reference) -> None:
     header = (out / "results.csv").read_text().splitlines()[0].split(",")
     assert header[:4] == ["run", "seed", "status", "error"]
     assert header[4:4 + len(c.dispersions.columns)] == list(c.dispersions.columns)
-    for name in ("apogee_m", "max_q_pa", "landing_distance_m", "landing_east_m",
-                 "landing_north_m", "events", "fc_apogee_estimate_m", "wall_s"):
+    for name in ("apogee_m", "max_q_pa", "touchdown_distance_m", "touchdown_east_m",
+                 "touchdown_north_m", "events", "fc_apogee_estimate_m", "wall_s"):
         assert name in header
     table = pq.read_table(out / "results.parquet").to_pylist()
     assert [t["apogee_m"] for t in table] == [r["apogee_m"] for r in rows]
@@ -173,11 +173,11 @@ def test_sensitivity_and_ellipse_statistics() -> None:
     rng = np.random.default_rng(0)
     x = rng.uniform(0, 1, 300)
     noise = rng.uniform(0, 1, 300)
-    rows = [{"status": "ok", "x": a, "n": b, "apogee_m": np.exp(3 * a), "landing_distance_m":
+    rows = [{"status": "ok", "x": a, "n": b, "apogee_m": np.exp(3 * a), "touchdown_distance_m":
              -a ** 3} for a, b in zip(x, noise, strict=True)]
-    rho = spearman(rows, ["x", "n"], ["apogee_m", "landing_distance_m"])
+    rho = spearman(rows, ["x", "n"], ["apogee_m", "touchdown_distance_m"])
     assert rho["x"]["apogee_m"] == pytest.approx(1.0)
-    assert rho["x"]["landing_distance_m"] == pytest.approx(-1.0)
+    assert rho["x"]["touchdown_distance_m"] == pytest.approx(-1.0)
     assert abs(rho["n"]["apogee_m"]) < 0.2
     angle = np.radians(30.0)
     pts = rng.normal(size=(20000, 2)) * [50.0, 10.0]

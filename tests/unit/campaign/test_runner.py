@@ -27,11 +27,11 @@ def test_a_good_run_is_the_batch_summary_as_a_row(toy) -> None:
     direct = run_batch(data, seed=11).summary
     assert (row["run"], row["seed"], row["status"], row["error"]) == (3, 11, "ok", "")
     assert row["vehicle.mass.dry_mass_kg"] == 14.0
-    for key in ("apogee_m", "max_q_pa", "landing_distance_m", "fc_apogee_estimate_m",
-                "landing_east_m", "landing_north_m"):
+    for key in ("apogee_m", "max_q_pa", "touchdown_distance_m", "fc_apogee_estimate_m",
+                "touchdown_east_m", "touchdown_north_m"):
         assert row[key] == direct[key]
-    assert row["landing_east_m"] ** 2 + row["landing_north_m"] ** 2 == pytest.approx(
-        row["landing_distance_m"] ** 2, rel=1e-6)
+    assert row["touchdown_east_m"] ** 2 + row["touchdown_north_m"] ** 2 == pytest.approx(
+        row["touchdown_distance_m"] ** 2, rel=1e-6)
     assert row["events"].split()[-1].startswith("LANDED@")
     assert row["wall_s"] > 0.0
 
@@ -53,7 +53,7 @@ def test_a_run_that_raises_is_a_failed_row(toy) -> None:
 
 def test_end_on_and_t_end_shorten_a_run(toy) -> None:
     row = fly(_spec(toy, {"vehicle.mass.dry_mass_kg": 15.0}, end_on=("APOGEE",)))
-    assert row["end_reason"] == "event APOGEE" and row["landing_distance_m"] is None
+    assert row["end_reason"] == "event APOGEE" and row["touchdown_distance_m"] is None
     assert row["apogee_m"] > 20.0   # the vehicle's APOGEE event within the 1 s that follows
     assert row["apogee_time_s"] < row["sim_time_s"] < row["apogee_time_s"] + 1.01
     short = fly(_spec(toy, {"vehicle.mass.dry_mass_kg": 15.0}, t_end_s=1.0))
@@ -69,7 +69,7 @@ def test_summary_carries_the_touchdown_point() -> None:
                    "t_s=5.0 altitude_m=0 speed_m_s=6.0 east_m=-30.5 north_m=40.0 "
                    "distance_m=50.3"})]
     s = summarize(recs)
-    assert (s["landing_east_m"], s["landing_north_m"], s["landing_distance_m"]) == (
+    assert (s["touchdown_east_m"], s["touchdown_north_m"], s["touchdown_distance_m"]) == (
         -30.5, 40.0, 50.3)
 
 
