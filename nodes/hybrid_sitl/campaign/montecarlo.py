@@ -44,8 +44,9 @@ __all__ = ["Campaign", "STAT_FIGURES", "finish", "prepare", "run", "summary_line
 
 STAT_FIGURES = ("apogee_m", "apogee_time_s", "max_q_pa", "max_acceleration_m_s2",
                 "max_speed_m_s", "max_mach", "rail_exit_speed_m_s", "min_static_margin_cal",
-                "touchdown_distance_m", "touchdown_east_m", "touchdown_north_m", "touchdown_speed_m_s",
-                "fc_apogee_estimate_m", "total_impulse_n_s", "peak_thrust_n")
+                "touchdown_distance_m", "touchdown_east_m", "touchdown_north_m",
+                "touchdown_speed_m_s", "fc_apogee_estimate_m", "total_impulse_n_s",
+                "peak_thrust_n")
 SENSITIVITY_OUTPUTS = ("apogee_m", "touchdown_distance_m")
 # what a resumed campaign must share with the log (runs may grow)
 _SAME = ("scenario_digest", "dispersions_digest", "seed", "engine", "t_end_s", "end_on")
