@@ -3,8 +3,8 @@
 from setuptools import find_packages, setup
 
 PACKAGE = "hybrid_sitl"
-NODES = ("sim_clock", "oxidiser_feed", "motor", "vehicle", "flight_computer", "bag_recorder",
-         "component_node")
+NODES = ("sim_clock", "oxidiser_feed", "motor", "vehicle", "acs_controller", "flight_computer",
+         "bag_recorder", "component_node")
 
 setup(
     name=PACKAGE,

@@ -1,6 +1,10 @@
 # FlightState: the flight computer's view of the flight, from its sensors only (never truth).
-# Published by flight_computer on /fc/state every step; consumed by acs_controller, the
-# MAVLink bridge and the recorder.
+# Published by flight_computer on /fc/state every step; consumed by acs_controller (with
+# attitude_source "estimate"), the MAVLink bridge and the recorder.
+#
+# Version 2 added body_rate_x/y/z_rad_s (the attitude controller needs the rates as well as
+# the attitude); version 1 ended the attitude block at tilt_rad.
+uint8 MESSAGE_VERSION=2
 std_msgs/Header header
 uint8 phase                         # [1] published flight phase
 uint8 PAD=0
@@ -29,6 +33,9 @@ float64 attitude_x                  # [1] attitude quaternion, x
 float64 attitude_y                  # [1] attitude quaternion, y
 float64 attitude_z                  # [1] attitude quaternion, z (heading arbitrary: no compass)
 float64 tilt_rad                    # [rad] angle between the nose (body +x) and world up
+float64 body_rate_x_rad_s           # [rad/s] roll rate: last gyro sample minus its estimated bias, FLU
+float64 body_rate_y_rad_s           # [rad/s] body rate about FLU y (gyro minus bias)
+float64 body_rate_z_rad_s           # [rad/s] body rate about FLU z (gyro minus bias)
 float64 chamber_pressure_pa         # [Pa] last chamber pressure reading
 float64 tank_pressure_pa            # [Pa] last tank pressure reading
 float64 valve_position              # [1] commanded main valve position, 0 closed .. 1 open

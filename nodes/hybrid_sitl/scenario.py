@@ -61,4 +61,30 @@ def load(path: str | Path, *, seed: int | None = None, t_end_s: float | None = N
         if exc.param in ("step_s", "seed"):
             section = ALL_NODES
         raise ScenarioError(f"{path}: {section}.{exc}") from None
+    check_thruster_counts(path, data, nodes)
     return Scenario(path, data, nodes, run, clock)
+
+
+def _thruster_count(data: Mapping[str, Any], node: str) -> int | None:
+    """How many ACS thrusters ``node`` of the scenario has (its parameters are valid)."""
+    section = data.get(node, {})
+    if node == "motor":
+        return int(section.get("acs", {}).get("count", 0))
+    if node == "vehicle":
+        return len(section.get("thrusters", {}).get("position_from_nose_m", ()))
+    return int(section.get("thruster_count", 6))   # AcsControllerParams' default
+
+
+def check_thruster_counts(path: Path, data: Mapping[str, Any], nodes: tuple[str, ...]) -> None:
+    """The controller, the motor's thruster bank and the vehicle's layout index the same
+    thrusters (ThrusterCommand and ThrusterState arrays): their counts must agree among the
+    nodes that run. Raises ScenarioError (one line) otherwise."""
+    names = {"acs_controller": "acs_controller.thruster_count", "motor": "motor.acs.count",
+             "vehicle": "the number of vehicle.thrusters"}
+    counts = {n: _thruster_count(data, n) for n in names if n in nodes}
+    if len(set(counts.values())) <= 1:
+        return
+    first, *rest = counts
+    others = " and ".join(f"{names[n]} ({counts[n]})" for n in rest)
+    raise ScenarioError(f"{path}: {names[first]} = {counts[first]}: must equal {others} "
+                        "(one entry per ACS thruster in every node)")

@@ -45,6 +45,8 @@ FEED_STATE = "/feed/state"
 MOTOR_STATE = "/motor/state"
 THRUSTER_CMD = "/acs/thruster_cmd"
 THRUSTER_STATE = "/acs/thruster_state"
+ACS_STATE = "/acs/state"
+ACS_TARGET = "/acs/target"
 ODOM = "/vehicle/odom"
 MASS = "/vehicle/mass"
 ENVIRONMENT = "/vehicle/environment"
@@ -67,6 +69,10 @@ _ALL = (
     Topic(MOTOR_STATE, "hybrid_msgs/msg/MotorState", PER_STEP, "motor"),
     Topic(THRUSTER_CMD, "hybrid_msgs/msg/ThrusterCommand", SPORADIC, "acs_controller"),
     Topic(THRUSTER_STATE, "hybrid_msgs/msg/ThrusterState", PER_STEP, "motor"),
+    # the controller's internal state, one message per control tick (its own rate)
+    Topic(ACS_STATE, "hybrid_msgs/msg/AcsState", SPORADIC, "acs_controller", "base_link"),
+    # a new target attitude (body FLU -> world ENU) for the controller, from anyone
+    Topic(ACS_TARGET, "geometry_msgs/msg/QuaternionStamped", SPORADIC, "*", "world"),
     Topic(ODOM, "nav_msgs/msg/Odometry", PER_STEP, "vehicle", "world"),
     Topic(MASS, "hybrid_msgs/msg/MassProperties", PER_STEP, "vehicle", "base_link"),
     Topic(ENVIRONMENT, "hybrid_msgs/msg/Environment", PER_STEP, "vehicle", "world"),

@@ -161,6 +161,39 @@ CASES: dict[str, Case] = {
 }
 
 
+def _usu(name: str, section: str, *checks: Check) -> Case:
+    """A USU ACS thesis case (chapter 6): one run as written (no tank)."""
+    return Case(name, PARAMS / f"{name}.yaml", checks,
+                source=f"USU ACS thesis section {section} (3-DOF attitude, 450 km)",
+                tank_modes=())
+
+
+def _deviation(paper_deg: float) -> Check:
+    """The largest elevation or azimuth deviation, within a factor 1.5 (VALIDATION.md)."""
+    return Check.between("max attitude deviation", "max_attitude_deviation_deg",
+                         paper_deg / 1.5, paper_deg * 1.5, paper_deg, "deg")
+
+
+def _impulse_bit(paper_n_s: float) -> Check:
+    return Check.relative("minimum impulse bit", "min_impulse_bit_n_s", paper_n_s, 0.10,
+                          "N s")
+
+
+# Envelope half-width +/-3 deg (thesis section 6.0): held when the last 20 s stay inside.
+_HELD = Check.between("envelope held, last 20 s", "final_window_max_error_deg", 0.0, 3.0,
+                      None, "deg")
+_NOT_HELD = Check.between("not stabilised, last 20 s", "final_window_max_error_deg", 3.0,
+                          180.0, None, "deg")
+CASES.update({
+    "usu_acs_case1": _usu("usu_acs_case1", "6.1", _deviation(82.0), _NOT_HELD,
+                          _impulse_bit(39.0)),
+    "usu_acs_case2": _usu("usu_acs_case2", "6.2", _deviation(42.0), _impulse_bit(15.44)),
+    "usu_acs_case3": _usu("usu_acs_case3", "6.3", _deviation(19.0), _impulse_bit(7.50)),
+    "usu_acs_case4": _usu("usu_acs_case4", "6.4", _deviation(9.0), _HELD, _impulse_bit(1.57)),
+    "usu_acs_sub1n": _usu("usu_acs_sub1n", "6.5", _impulse_bit(0.752)),
+})
+
+
 # ------------------------------------------------------------------ measures and checks
 def _event_time_s(summary: Mapping[str, Any], name: str) -> float:
     for ev in summary.get("events", ()):

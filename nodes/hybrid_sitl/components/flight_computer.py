@@ -19,7 +19,8 @@ Publishes:
 - ``/fc/recovery_cmd`` RecoveryCommand ``stage`` (DROGUE=1, MAIN=2): once per deployment
   (nothing at step 0: the message has no "no stage" value).
 - ``/fc/events`` FlightEvent (names in ``components.flight_phases``), ``/fc/state``
-  FlightState every step.
+  FlightState every step (version 2: with the body rates, gyro minus bias, for the
+  attitude controller).
 
 Services (the ROS node wraps these methods as std_srvs/Trigger): ``arm``, ``disarm``,
 ``launch``, ``abort``, each ``(t_ns) -> (success, message)``; the effect is published at the
@@ -190,14 +191,15 @@ class FlightComputer(Component):
         self.t_liftoff_s: float | None = None
         self.t_apogee_s: float | None = None
         self.t_drogue_s: float | None = None
-        # pad calibration
-        self._calibrating = True
+        # pad calibration (none for a stage whose estimator ran before: EstimatorParams)
+        self._calibrating = p.estimator.pad_calibration
         self._pad = _PadSums()
         self._pad_alt_m: float | None = None
         self._gyro_bias = (0.0, 0.0, 0.0)
         # estimator state, updated in place; Q looked up per interval (ascent and descent
         # noise models)
-        self._att = att.Attitude()
+        self._att = att.Attitude(*p.estimator.initial_attitude_wxyz)
+        self._rate = (0.0, 0.0, 0.0)
         self._filter = est.VerticalFilter.from_state(est.initial_state(p.estimator.kalman))
         self._kalman = p.estimator.kalman
         self._kalman_descent = dataclasses.replace(
@@ -413,6 +415,8 @@ class FlightComputer(Component):
                                 0.5 * (pz + wz) - bz, ts - self._t_imu_s)
         self._t_imu_s = ts
         self._omega_prev = (wx, wy, wz)
+        bx, by, bz = self._gyro_bias
+        self._rate = (wx - bx, wy - by, wz - bz)
         self._predict_to(ts)
         self._axial_m_s2 = fx
         self._f_norm_m_s2 = math.sqrt(fx * fx + fy * fy + fz * fz)
@@ -677,6 +681,7 @@ class FlightComputer(Component):
         m["attitude_y"] = q.y
         m["attitude_z"] = q.z
         m["tilt_rad"] = att.tilt_rad(q)
+        m["body_rate_x_rad_s"], m["body_rate_y_rad_s"], m["body_rate_z_rad_s"] = self._rate
         m["chamber_pressure_pa"] = chamber_pa if math.isfinite(chamber_pa) else 0.0
         m["tank_pressure_pa"] = tank_pa if math.isfinite(tank_pa) else 0.0
         m["valve_position"] = float(self.valve_position)
@@ -692,5 +697,6 @@ _FLIGHT_STATE: dict[str, Any] = dict.fromkeys((
     "header", "phase", "track_phase", "armed", "abort_reason", "flight_time_s", "altitude_m",
     "altitude_sigma_m", "vertical_velocity_m_s", "vertical_acceleration_m_s2",
     "accel_bias_m_s2", "apogee_altitude_m", "attitude_w", "attitude_x", "attitude_y",
-    "attitude_z", "tilt_rad", "chamber_pressure_pa", "tank_pressure_pa", "valve_position",
+    "attitude_z", "tilt_rad", "body_rate_x_rad_s", "body_rate_y_rad_s", "body_rate_z_rad_s",
+    "chamber_pressure_pa", "tank_pressure_pa", "valve_position",
     "igniter_fire", "drogue_deployed", "main_deployed"))

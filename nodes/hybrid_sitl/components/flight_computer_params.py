@@ -117,7 +117,10 @@ class EstimatorParams:
     acceleration without trusting an attitude that chute opening and tumbling (gyro
     saturation) may have spoiled. ``descent_accel_noise_density_m_s2_rthz`` replaces the
     input noise density then, to cover the horizontal part of the drag.
-    ``gravity_m_s2`` is the gravity on the pad [m/s^2]. With ``gravity_model``
+    ``pad_calibration`` false skips the pad calibration (an upper stage whose estimator ran
+    before separation): the gyros are integrated from the first IMU sample on, from
+    ``initial_attitude_wxyz`` (body FLU -> world ENU) with no bias estimate and no
+    barometric zero. ``gravity_m_s2`` is the gravity on the pad [m/s^2]. With ``gravity_model``
     "inverse_square" the filter subtracts it falling with the square of the distance from
     the Earth's centre at the estimated height (``models.estimator.gravity_at_height_m_s2``),
     which an accelerometer-only coast above the barometer's range needs; "constant" keeps
@@ -128,10 +131,15 @@ class EstimatorParams:
     descent_accel_noise_density_m_s2_rthz: float = 1.0
     gravity_m_s2: float = est.G0_M_S2
     gravity_model: Literal["inverse_square", "constant"] = "inverse_square"
+    pad_calibration: bool = True
+    initial_attitude_wxyz: tuple[float, float, float, float] = (1.0, 0.0, 0.0, 0.0)
 
     def __post_init__(self) -> None:
         require_positive("descent_accel_noise_density_m_s2_rthz",
                          self.descent_accel_noise_density_m_s2_rthz)
+        norm = math.sqrt(sum(x * x for x in self.initial_attitude_wxyz))
+        require(abs(norm - 1.0) <= 1e-6, "initial_attitude_wxyz", self.initial_attitude_wxyz,
+                "must be a unit quaternion (w, x, y, z)")
         require(9.7 <= self.gravity_m_s2 <= 9.9, "gravity_m_s2", self.gravity_m_s2,
                 "must be in [9.7, 9.9]")
 

@@ -29,13 +29,20 @@ Parameters (``VehicleParams``, in ``components.vehicle_params``): ``mode`` ("6do
 "1dof" | "3dof_attitude"), ``step_s`` (bus period), ``substep_s`` (RK4 step inside the bus
 step, inputs held constant), ``mass`` (MassParams), ``aero`` (AeroParams; absent: vacuum),
 ``rail``, ``gravity``, ``atmosphere``, ``wind``, ``drogue`` / ``main`` (ParachuteParams;
-absent: none), ``thrusters`` (parallel lists), ``imu`` / ``baro`` / ``gps`` (absent: not
-simulated), ``initial_omega_flu_rad_s``, ``burnout_thrust_fraction``.
+absent: none), ``thrusters`` (parallel lists; directions unit vectors), ``imu`` / ``baro`` /
+``gps`` (absent: not simulated), ``initial_omega_flu_rad_s``, ``burnout_thrust_fraction``,
+``slosh`` (``models.slosh.SloshParams``; absent: no fuel slosh; 6-DOF and 3-DOF attitude
+modes), ``attitude_only`` (3-DOF attitude mode: the CG's height above the pad and the
+attitude at t = 0; absent: on the pad at the rail's attitude).
 
 Modes: 6-DOF (quaternion; rail-constrained until the CG has travelled the rail length);
 1-DOF vertical (VT paper section 1.4: thrust, drag and parachutes along the vertical, wind
 ignored, rail elevation ignored); 3-DOF attitude only (USU thesis: rotation under the ACS
-and any aero moment, translation frozen at the pad).
+and any aero moment, translation frozen at the pad or at ``attitude_only.altitude_m``).
+Fuel slosh (``models.slosh.SloshLoad``, USU chapter 5) is an internal load of the 6-DOF and
+3-DOF dynamics; with it the pitch and yaw inertia the dynamics use lose the sloshing
+fluid's share (``SloshLoad.inertia_loss``), while ``/vehicle/mass`` reports the whole
+vehicle.
 Ground contact (CG back at the pad's height after lift-off) ends the flight: the state
 freezes and ``landed`` is set. Above the atmosphere model's top (1000 km) the air is vacuum.
 
@@ -71,10 +78,13 @@ from hybrid_sitl.models import rigid_body as rb
 from hybrid_sitl.models.dynamics import Dynamics, Pose, dynamics_class, make_dynamics
 from hybrid_sitl.models.errors import ModelWarning, ParameterError
 from hybrid_sitl.models.frames import to_body
+from hybrid_sitl.models.gravity import gravity_m_s2
 from hybrid_sitl.models.loads import Environment, HeldInputs, VehicleLoads, thruster_force_moment
 from hybrid_sitl.models.mass_properties import mass_properties
 from hybrid_sitl.models.parachute import Parachute
+from hybrid_sitl.models.phase_plane import quaternion_from_euler
 from hybrid_sitl.models.sensors import Barometer, Gps, Imu
+from hybrid_sitl.models.slosh import SloshLoad
 from hybrid_sitl.models.wind import WindModel
 from hybrid_sitl.timebase import NS_PER_S, ns_to_s
 
@@ -122,9 +132,20 @@ class Vehicle(Component):
                                   moments=mode.aero_moments)
         if self.loads.aero is not None and mode.feels_wind:
             self._warn_if_unstable()
-        self.dynamics = make_dynamics(p.mode, self.loads, p.rail, p.initial_omega_flu_rad_s)
+        site, grav = p.atmosphere.launch_altitude_m, p.gravity
+        self.slosh = None if p.slosh is None else SloshLoad(
+            p.slosh, lambda z: gravity_m_s2(grav, site + z))
+        held = p.attitude_only
+        self.dynamics = make_dynamics(
+            p.mode, self.loads, p.rail, p.initial_omega_flu_rad_s,
+            () if self.slosh is None else (self.slosh,),
+            None if held is None else quaternion_from_euler(
+                math.radians(held.bank_deg), math.radians(held.elevation_deg),
+                math.radians(held.azimuth_deg)),
+            (0.0, 0.0, 0.0 if held is None else held.altitude_m))
         self._thrust_n = 0.0
         self._acs: tuple[Vec3, Vec3] = ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
+        self._thr_key: tuple[object, ...] | None = None
         self._mass_key: tuple[float, ...] | None = None
         self._feed_seen: dict[str, Any] | None = None
         self._motor_seen: dict[str, Any] | None = None
@@ -174,11 +195,17 @@ class Vehicle(Component):
                              vapour_n2o_kg=vapour, helium_kg=helium, grain_mass_kg=grain,
                              grain_port_diameter_m=port)
         self._mass = ms
+        inertia = ms.inertia_flu_kg_m2
+        if self.slosh is not None:
+            try:
+                inertia = self.slosh.rigid_inertia(inertia, ms.cg_from_nose_m)
+            except ParameterError as exc:
+                raise exc.prefixed("slosh") from None
         try:
-            self._body = rb.BodyMass(ms.mass_kg, ms.inertia_flu_kg_m2)
+            self._body = rb.BodyMass(ms.mass_kg, inertia)
         except ParameterError:
             # a point mass on the axis (no propellant, zero dry inertia): keep it finite
-            self._body = rb.BodyMass(ms.mass_kg, ms.inertia_flu_kg_m2 + 1e-9 * np.eye(3))
+            self._body = rb.BodyMass(ms.mass_kg, inertia + 1e-9 * np.eye(3))
         # /vehicle/mass without its header: changes only here, published every step
         self._mass_fields = msgs.mass_fields(ms, max(liquid, 0.0) + max(vapour, 0.0),
                                              max(grain, 0.0))
@@ -197,10 +224,14 @@ class Vehicle(Component):
         thr = _last(inputs, topics.THRUSTER_STATE)
         n = self.params.thrusters.count
         if thr is not None and n:
-            f = np.asarray(thr.get("thrust_n", ()), float)
-            f = np.concatenate([f[:n], np.zeros(max(n - len(f), 0))])
-            self._acs = thruster_force_moment(self._thr_dir, self._thr_pos, f,
-                                              self._mass.cg_from_nose_m)
+            thrusts = thr.get("thrust_n", ())
+            key = (tuple(thrusts[:n]), self._mass.cg_from_nose_m)
+            if key != self._thr_key:    # most steps repeat the last (all off, or steady)
+                self._thr_key = key
+                f = np.asarray(thrusts, float)
+                f = np.concatenate([f[:n], np.zeros(max(n - len(f), 0))])
+                self._acs = thruster_force_moment(self._thr_dir, self._thr_pos, f,
+                                                  self._mass.cg_from_nose_m)
         for cmd in inputs.get(topics.RECOVERY_CMD, ()):
             self._deploy(int(cmd.get("stage", 0)), ns_to_s(int(cmd["header"]["stamp"])))
 

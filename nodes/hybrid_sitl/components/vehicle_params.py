@@ -1,5 +1,6 @@
-"""The vehicle's parameters (``components.vehicle``): the whole set (``VehicleParams``) and
-the ACS thruster layout, frozen dataclasses checked in ``__post_init__`` (SI units)."""
+"""The vehicle's parameters (``components.vehicle``): the whole set (``VehicleParams``), the
+ACS thruster layout and the 3-DOF attitude mode's placement, frozen dataclasses checked in
+``__post_init__`` (SI units)."""
 
 from __future__ import annotations
 
@@ -17,15 +18,20 @@ from hybrid_sitl.models.gravity import GravityParams
 from hybrid_sitl.models.mass_properties import MassParams
 from hybrid_sitl.models.parachute import ParachuteParams
 from hybrid_sitl.models.sensors import BaroParams, GpsParams, ImuParams
+from hybrid_sitl.models.slosh import SloshParams
 from hybrid_sitl.models.wind import WindParams
 
-__all__ = ["ThrusterLayout", "VehicleParams"]
+__all__ = ["AttitudeOnlyParams", "ThrusterLayout", "VehicleParams"]
+
+#: how far a thrust direction's length may be from 1
+UNIT_TOLERANCE = 1e-6
 
 
 @dataclass(frozen=True, slots=True)
 class ThrusterLayout:
-    """ACS thrusters: position (x from the nose, y, z in FLU) and thrust direction (FLU),
-    one entry per thruster in each list, in the order of ThrusterState's ``thrust_n``."""
+    """ACS thrusters: position (x from the nose, y, z in FLU) and thrust direction (FLU unit
+    vector), one entry per thruster in each list, in the order of ThrusterState's
+    ``thrust_n``."""
 
     position_from_nose_m: tuple[float, ...] = ()
     position_y_m: tuple[float, ...] = ()
@@ -43,9 +49,10 @@ class ThrusterLayout:
         for i in range(n):
             d = math.sqrt(self.direction_x[i] ** 2 + self.direction_y[i] ** 2
                           + self.direction_z[i] ** 2)
-            require(d > 0.0, f"direction_x[{i}]", (self.direction_x[i], self.direction_y[i],
-                                                   self.direction_z[i]),
-                    "thrust direction must be a non-zero vector")
+            require(abs(d - 1.0) <= UNIT_TOLERANCE, f"direction_x[{i}]",
+                    (self.direction_x[i], self.direction_y[i], self.direction_z[i]),
+                    f"thrust direction of thruster {i} must be a unit vector (its length is "
+                    f"{d:.6g})")
 
     @property
     def count(self) -> int:
@@ -56,6 +63,24 @@ class ThrusterLayout:
         """Unit thrust directions, shape (n, 3)."""
         d = np.array([self.direction_x, self.direction_y, self.direction_z], float).T
         return d / np.linalg.norm(d, axis=1, keepdims=True) if self.count else d.reshape(0, 3)
+
+
+@dataclass(frozen=True, slots=True)
+class AttitudeOnlyParams:
+    """Where the 3-DOF attitude mode holds the CG and how it starts: height above the pad
+    [m] (e.g. an orbit) and the attitude at t = 0 (elevation of the nose above the horizon,
+    its compass azimuth, bank about the nose, right side down positive; degrees)."""
+
+    altitude_m: float = 0.0
+    elevation_deg: float = 90.0
+    azimuth_deg: float = 0.0
+    bank_deg: float = 0.0
+
+    def __post_init__(self) -> None:
+        require_range("altitude_m", self.altitude_m, 0.0, 1.0e7)
+        require_range("elevation_deg", self.elevation_deg, -90.0, 90.0)
+        require_range("azimuth_deg", self.azimuth_deg, -360.0, 360.0)
+        require_range("bank_deg", self.bank_deg, -180.0, 180.0)
 
 
 @dataclass(frozen=True, slots=True)
@@ -79,6 +104,8 @@ class VehicleParams:
     gps: GpsParams | None = None
     initial_omega_flu_rad_s: tuple[float, float, float] = (0.0, 0.0, 0.0)
     burnout_thrust_fraction: float = 0.01
+    slosh: SloshParams | None = None
+    attitude_only: AttitudeOnlyParams | None = None
 
     def __post_init__(self) -> None:
         require(self.mode in ("6dof", "1dof", "3dof_attitude"), "mode", self.mode,
@@ -91,3 +118,12 @@ class VehicleParams:
                     <= 1e-6 * self.mass.body_length_m, "aero.body_length_m",
                     self.aero.body_length_m,
                     f"must equal mass.body_length_m = {self.mass.body_length_m:g}")
+        if self.slosh is not None:
+            require(self.mode in ("6dof", "3dof_attitude"), "slosh", "on",
+                    f"fuel slosh needs mode '6dof' or '3dof_attitude' (mode is {self.mode!r})")
+            require(0.0 <= self.slosh.fluid_cg_from_nose_m <= self.mass.body_length_m,
+                    "slosh.fluid_cg_from_nose_m", self.slosh.fluid_cg_from_nose_m,
+                    f"must be inside the body, in [0, {self.mass.body_length_m:g}] m")
+        if self.attitude_only is not None:
+            require(self.mode == "3dof_attitude", "attitude_only", "given",
+                    f"only used in mode '3dof_attitude' (mode is {self.mode!r})")

@@ -23,7 +23,7 @@ from hybrid_sitl.timebase import NS_PER_S
 
 __all__ = ["ACS_STATE", "Attitude", "RunData"]
 
-ACS_STATE = "/acs/state"
+ACS_STATE = topics.ACS_STATE
 
 
 @dataclass(frozen=True, slots=True)

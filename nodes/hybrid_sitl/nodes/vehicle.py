@@ -20,8 +20,11 @@ Parameters (section ``vehicle``; full list with ranges in ``components.vehicle``
 ``rail.*`` (length [m], elevation and azimuth [deg]), ``gravity.*`` (constant or inverse
 square [m/s2, m]), ``atmosphere.*`` (launch altitude [m]), ``wind.*`` [m/s, deg],
 ``drogue.*`` / ``main.*`` (Cd*S [m2], lag [s], inflation [s]), ``thrusters.*`` (ACS
-positions [m] and directions [1]), ``imu.*``, ``baro.*``, ``gps.*`` (rates [Hz], noise);
-``step_s`` [s] and ``seed`` from ``/**``.
+positions [m] and unit directions [1]), ``imu.*``, ``baro.*``, ``gps.*`` (rates [Hz],
+noise), ``slosh.*`` (fuel slosh, USU ch. 5: fluid mass [kg], density [kg/m3], tank radius
+and length [m], fluid CG [m], damping [1], modes [1], settling acceleration [m/s2]),
+``attitude_only.*`` (3-DOF mode: CG height [m], initial attitude [deg]); ``step_s`` [s] and
+``seed`` from ``/**``.
 """
 
 from __future__ import annotations

@@ -20,7 +20,7 @@ from typing import Any
 from hybrid_sitl.engine.record import Record
 from hybrid_sitl.timebase import ns_to_s
 
-AREAS = ("propulsion", "vehicle", "flight")
+AREAS = ("propulsion", "vehicle", "flight", "acs")
 # Figures that describe how a run was executed rather than what happened in it.
 RUN_ONLY_KEYS = frozenset({"engine", "wall_time_s", "real_time_factor", "bag", "report",
                            "late_messages"})

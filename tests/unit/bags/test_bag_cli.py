@@ -193,7 +193,8 @@ def test_unknown_topic(flight_bag: Path, tmp_path: Path,
                        capsys: pytest.CaptureFixture[str]) -> None:
     one_line_exit_2(["bag", "export", str(flight_bag), "--csv", str(tmp_path / "o"),
                      "--topics", "/vehicle/odom", "/no/such"], capsys,
-                    "no topic /no/such", "(topics: /acs/thruster_cmd, /acs/thruster_state, /clock")
+                    "no topic /no/such", "(topics: /acs/state, /acs/target, /acs/thruster_cmd, "
+                    "/acs/thruster_state, /clock")
     assert not (tmp_path / "o").exists()
 
 

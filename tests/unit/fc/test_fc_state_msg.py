@@ -49,6 +49,7 @@ def test_state_dict_has_exactly_the_msg_fields() -> None:
 
 def test_phase_constants_and_units() -> None:
     fields, constants, comments = _parse()
+    assert constants.pop("MESSAGE_VERSION") == 2     # version 2: the body rates
     assert constants == {p.name: p.value for p in Phase}
     for name, ftype in fields.items():
         assert re.fullmatch(r"[a-z][a-z0-9_]*", name)

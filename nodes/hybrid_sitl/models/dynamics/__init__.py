@@ -36,12 +36,19 @@ def dynamics_class(mode: str) -> type[Dynamics[Any]]:
 
 
 def make_dynamics(mode: str, loads: VehicleLoads, rail: RailParams,
-                  omega0_flu_rad_s: Sequence[float]) -> Dynamics[Any]:
+                  omega0_flu_rad_s: Sequence[float], internal: Sequence[InternalLoad] = (),
+                  attitude_wxyz: Sequence[float] | None = None,
+                  position_enu_m: Sequence[float] = (0.0, 0.0, 0.0)) -> Dynamics[Any]:
     """The dynamics of ``mode``, starting at the rail's attitude (1-DOF: vertical) at rest
-    on the pad (3-DOF attitude: turning at ``omega0``)."""
+    on the pad (3-DOF attitude: turning at ``omega0``, from ``attitude_wxyz`` when given,
+    its CG held at ``position_enu_m``). ``internal`` loads (fuel slosh) need the 6-DOF or
+    the 3-DOF attitude mode."""
     cls = dynamics_class(mode)
+    if internal and cls is Vertical1:
+        raise ValueError("internal loads (fuel slosh) need the 6dof or 3dof_attitude mode")
     if cls is RigidBody6:
-        return RigidBody6(loads, rail, rail.attitude_wxyz)
+        return RigidBody6(loads, rail, rail.attitude_wxyz, internal)
     if cls is Vertical1:
         return Vertical1(loads)
-    return AttitudeOnly(loads, rail.attitude_wxyz, omega0_flu_rad_s)
+    q = rail.attitude_wxyz if attitude_wxyz is None else attitude_wxyz
+    return AttitudeOnly(loads, q, omega0_flu_rad_s, internal, position_enu_m)
