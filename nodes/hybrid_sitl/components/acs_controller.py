@@ -46,13 +46,13 @@ same decision, a burn's end rounded up to the bus step). Run a thesis' 1 kHz con
 
 from __future__ import annotations
 
-import math
 from typing import Any, ClassVar
 
 from hybrid_sitl import topics
 from hybrid_sitl.components.acs_controller_params import AcsControllerParams
 from hybrid_sitl.components.base import Component, Inputs, Msg, Outputs
 from hybrid_sitl.models import phase_plane as pp
+from hybrid_sitl.models.frames import euler_angles
 
 __all__ = ["AcsController", "AcsControllerParams"]
 
@@ -93,9 +93,7 @@ class AcsController(Component):
         self._read = _from_odom if p.attitude_source == "truth" else _from_fc
         self._source_id = SOURCE_TRUTH if p.attitude_source == "truth" else SOURCE_ESTIMATE
         self._errors = pp.errors_euler if p.error_model == "euler" else pp.errors_small_angle
-        t = p.target
-        self.set_target(math.radians(t.bank_deg), math.radians(t.elevation_deg),
-                        math.radians(t.azimuth_deg))
+        self.set_target(*p.target.radians())
         axes = p.axes()
         self._laws = tuple(p.law(a) for a in axes)
         self._enabled = [bool(a.enabled) for a in axes]
@@ -109,7 +107,7 @@ class AcsController(Component):
         self._sent: list[bool] | None = None
 
     def set_target(self, bank_rad: float, elevation_rad: float, azimuth_rad: float) -> None:
-        """Hold this attitude from now on (Euler angles of ``models.phase_plane``)."""
+        """Hold this attitude from now on (Euler angles of ``models.frames``) [rad]."""
         self.target = (bank_rad, elevation_rad, azimuth_rad)
 
     # ---------------------------------------------------------------- step
@@ -120,7 +118,7 @@ class AcsController(Component):
         tgt = inputs.get(topics.ACS_TARGET)
         if tgt:
             q = tgt[-1]["quaternion"]
-            self.set_target(*pp.euler_angles(float(q["w"]), float(q["x"]), float(q["y"]),
+            self.set_target(*euler_angles(float(q["w"]), float(q["x"]), float(q["y"]),
                                              float(q["z"])))
         states: list[Msg] = []
         while self._next_tick_ns <= t_ns:
@@ -139,7 +137,7 @@ class AcsController(Component):
         if meas is None:
             return self._state_msg(tick_ns, SOURCE_NONE, 0, [0.0] * 3, [0.0] * 3)
         stamp, qw, qx, qy, qz, wx, wy, wz = meas
-        bank, elevation, azimuth = pp.euler_angles(qw, qx, qy, qz)
+        bank, elevation, azimuth = euler_angles(qw, qx, qy, qz)
         b0, e0, a0 = self.target
         angles = list(self._errors(bank, elevation, azimuth, b0, e0, a0))
         rates = [wx, wy, wz]

@@ -10,9 +10,10 @@ from dataclasses import dataclass, field
 from typing import Literal
 
 from hybrid_sitl.models.errors import require, require_range
+from hybrid_sitl.models.frames import EulerAttitude
 from hybrid_sitl.models.phase_plane import AxisLaw, envelope_rate_rad_s
 
-__all__ = ["AcsControllerParams", "AxisParams", "TargetParams"]
+__all__ = ["AcsControllerParams", "AxisParams"]
 
 AXES = ("roll", "pitch", "yaw")
 
@@ -43,21 +44,6 @@ class AxisParams:
 
 
 @dataclass(frozen=True, slots=True)
-class TargetParams:
-    """The target attitude until one arrives on ``/acs/target``: nose elevation above the
-    horizon, compass azimuth (0 north, 90 east), bank about the nose (right side down +)."""
-
-    elevation_deg: float = 0.0
-    azimuth_deg: float = 0.0
-    bank_deg: float = 0.0
-
-    def __post_init__(self) -> None:
-        require_range("elevation_deg", self.elevation_deg, -90.0, 90.0)
-        require_range("azimuth_deg", self.azimuth_deg, -360.0, 360.0)
-        require_range("bank_deg", self.bank_deg, -180.0, 180.0)
-
-
-@dataclass(frozen=True, slots=True)
 class AcsControllerParams:
     """Everything ``acs_controller`` takes (see its module docstring)."""
 
@@ -71,7 +57,8 @@ class AcsControllerParams:
     time_constant_s: float = 2.5
     angle_limit_deg: float = 3.0
     min_activation_time_s: float = 1.0
-    target: TargetParams = field(default_factory=TargetParams)
+    #: the target attitude until one arrives on /acs/target
+    target: EulerAttitude = field(default_factory=EulerAttitude)
     step_s: float = 0.005
 
     def __post_init__(self) -> None:

@@ -82,7 +82,6 @@ from hybrid_sitl.models.gravity import gravity_m_s2
 from hybrid_sitl.models.loads import Environment, HeldInputs, VehicleLoads, thruster_force_moment
 from hybrid_sitl.models.mass_properties import mass_properties
 from hybrid_sitl.models.parachute import Parachute
-from hybrid_sitl.models.phase_plane import quaternion_from_euler
 from hybrid_sitl.models.sensors import Barometer, Gps, Imu
 from hybrid_sitl.models.slosh import SloshLoad
 from hybrid_sitl.models.wind import WindModel
@@ -139,9 +138,7 @@ class Vehicle(Component):
         self.dynamics = make_dynamics(
             p.mode, self.loads, p.rail, p.initial_omega_flu_rad_s,
             () if self.slosh is None else (self.slosh,),
-            None if held is None else quaternion_from_euler(
-                math.radians(held.bank_deg), math.radians(held.elevation_deg),
-                math.radians(held.azimuth_deg)),
+            None if held is None else held.quaternion(),
             (0.0, 0.0, 0.0 if held is None else held.altitude_m))
         self._thrust_n = 0.0
         self._acs: tuple[Vec3, Vec3] = ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0))

@@ -14,6 +14,7 @@ from hybrid_sitl.models import rail
 from hybrid_sitl.models.aero import AeroParams
 from hybrid_sitl.models.atmosphere import AtmosphereParams
 from hybrid_sitl.models.errors import require, require_range
+from hybrid_sitl.models.frames import EulerAttitude
 from hybrid_sitl.models.gravity import GravityParams
 from hybrid_sitl.models.mass_properties import MassParams
 from hybrid_sitl.models.parachute import ParachuteParams
@@ -66,21 +67,16 @@ class ThrusterLayout:
 
 
 @dataclass(frozen=True, slots=True)
-class AttitudeOnlyParams:
-    """Where the 3-DOF attitude mode holds the CG and how it starts: height above the pad
-    [m] (e.g. an orbit) and the attitude at t = 0 (elevation of the nose above the horizon,
-    its compass azimuth, bank about the nose, right side down positive; degrees)."""
+class AttitudeOnlyParams(EulerAttitude):
+    """Where the 3-DOF attitude mode holds the CG, its height above the pad [m] (e.g. an
+    orbit), and the attitude at t = 0 (``models.frames.EulerAttitude``; default vertical)."""
 
-    altitude_m: float = 0.0
     elevation_deg: float = 90.0
-    azimuth_deg: float = 0.0
-    bank_deg: float = 0.0
+    altitude_m: float = 0.0
 
     def __post_init__(self) -> None:
+        EulerAttitude.__post_init__(self)
         require_range("altitude_m", self.altitude_m, 0.0, 1.0e7)
-        require_range("elevation_deg", self.elevation_deg, -90.0, 90.0)
-        require_range("azimuth_deg", self.azimuth_deg, -360.0, 360.0)
-        require_range("bank_deg", self.bank_deg, -180.0, 180.0)
 
 
 @dataclass(frozen=True, slots=True)

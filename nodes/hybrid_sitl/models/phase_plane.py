@@ -30,12 +30,13 @@ cases 1-3 inside, as the thesis describes. So ``tau`` is a time constant in seco
 Angle errors (section 3.1): the attitude is given as aerospace Euler angles (bank phi,
 elevation theta, azimuth psi: the 3-2-1 sequence of the FRD body relative to local
 north-east-down, the thesis' frames), converted from our quaternion (FLU body -> ENU world)
-by :func:`euler_angles`. :func:`errors_euler` is eq. 3.5 (the target's nose direction seen
-in the body, eqs 3.2-3.4; exact for a level target, theta_0 = 0), :func:`errors_small_angle`
-eq. 3.6. Both return the errors about the FLU body axes (REP-103): roll about x is the
-thesis' phi', but FLU y and z point opposite to FRD y and z, so the pitch and yaw errors
-are -theta' and -psi'; the FLU body rates (``/vehicle/odom`` twist) are the matching rate
-errors, so each phase plane keeps the thesis' orientation (d error / dt = rate).
+by ``models.frames.euler_angles``. :func:`errors_euler` is eq. 3.5 (the target's nose
+direction seen in the body, eqs 3.2-3.4; exact for a level target, theta_0 = 0),
+:func:`errors_small_angle` eq. 3.6. Both return the errors about the FLU body axes
+(REP-103): roll about x is the thesis' phi', but FLU y and z point opposite to FRD y and z,
+so the pitch and yaw errors are -theta' and -psi'; the FLU body rates (``/vehicle/odom``
+twist) are the matching rate errors, so each phase plane keeps the thesis' orientation
+(d error / dt = rate).
 """
 
 from __future__ import annotations
@@ -49,8 +50,7 @@ import numpy as np
 from hybrid_sitl.models.errors import require, require_positive
 
 __all__ = ["AxisLaw", "AxisState", "decide", "envelope_rate_rad_s", "errors_euler",
-           "errors_small_angle", "euler_angles", "quaternion_from_euler", "switching_lines",
-           "wrap_pi"]
+           "errors_small_angle", "switching_lines", "wrap_pi"]
 
 TWO_PI = 2.0 * math.pi
 
@@ -140,41 +140,6 @@ def _lib(x: Any) -> Any:
 
 def _clip1(lib: Any, x: Any) -> Any:
     return max(-1.0, min(1.0, x)) if lib is math else np.clip(x, -1.0, 1.0)
-
-
-def euler_angles(qw: Any, qx: Any, qy: Any, qz: Any) -> tuple[Any, Any, Any]:
-    """(bank, elevation, azimuth) [rad] of a unit quaternion body FLU -> world ENU (floats,
-    or arrays of them).
-
-    Aerospace 3-2-1 Euler angles of the FRD body relative to north-east-down: elevation the
-    nose above the horizon, azimuth its compass direction (0 north, pi/2 east), bank about
-    the nose, right side down positive. With R the rotation FLU -> ENU, the NED <- FRD
-    matrix is N = P R D (P swaps east/north and flips up, D = diag(1, -1, -1)), so
-    elevation = asin(R20), azimuth = atan2(R00, R10), bank = atan2(R21, R22).
-    """
-    lib = _lib(qw)
-    r00 = 1.0 - 2.0 * (qy * qy + qz * qz)
-    r10 = 2.0 * (qx * qy + qw * qz)
-    r20 = 2.0 * (qx * qz - qw * qy)
-    r21 = 2.0 * (qy * qz + qw * qx)
-    r22 = 1.0 - 2.0 * (qx * qx + qy * qy)
-    return lib.atan2(r21, r22), lib.asin(_clip1(lib, r20)), lib.atan2(r00, r10)
-
-
-def quaternion_from_euler(bank_rad: float, elevation_rad: float, azimuth_rad: float
-                          ) -> tuple[float, float, float, float]:
-    """The unit quaternion body FLU -> world ENU (w, x, y, z) of :func:`euler_angles`'
-    angles (its inverse): ENU <- FLU = P Rz(azimuth) Ry(elevation) Rx(bank) D."""
-    # Body FLU -> ENU is a rotation about world up by (pi/2 - azimuth), then about body y by
-    # -elevation, then about body x by bank (FLU x = FRD x, positive right side down).
-    psi = 0.5 * math.pi - azimuth_rad
-    cz, sz = math.cos(0.5 * psi), math.sin(0.5 * psi)
-    cy, sy = math.cos(-0.5 * elevation_rad), math.sin(-0.5 * elevation_rad)
-    cx, sx = math.cos(0.5 * bank_rad), math.sin(0.5 * bank_rad)
-    # qz (x) qy
-    w1, x1, y1, z1 = cz * cy, -sz * sy, cz * sy, sz * cy
-    # (qz (x) qy) (x) qx
-    return (w1 * cx - x1 * sx, w1 * sx + x1 * cx, y1 * cx + z1 * sx, z1 * cx - y1 * sx)
 
 
 def errors_euler(bank: Any, elevation: Any, azimuth: Any, bank0: Any, elevation0: Any,

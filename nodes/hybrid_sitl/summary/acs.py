@@ -4,7 +4,7 @@ controller's state (/acs/state) and the vehicle's truth (/vehicle/odom).
 Definitions (USU thesis chapter 6; angles in degrees):
 - ``max_attitude_deviation_deg``: the largest deviation of the true nose elevation or
   azimuth from the target's over the run (the thesis' "elevation and heading angles were
-  displaced by as much as 82 degrees"; Euler angles of ``models.phase_plane``, the azimuth
+  displaced by as much as 82 degrees"; Euler angles of ``models.frames``, the azimuth
   difference wrapped to +/-180). The target is the controller's (``/acs/state``, the latest
   one at each odometry stamp); without ``/acs/state``, the initial attitude.
 - ``final_window_max_error_deg``: the largest true body-axis angle error (eq. 3.5 from the
@@ -35,6 +35,7 @@ import numpy as np
 from hybrid_sitl import topics
 from hybrid_sitl.engine.record import Record
 from hybrid_sitl.models import phase_plane as pp
+from hybrid_sitl.models.frames import euler_angles
 from hybrid_sitl.summary import column, float_column, messages, topic_records
 
 __all__ = ["REQUIRES", "WINDOW_S", "summarize"]
@@ -101,7 +102,7 @@ def _attitude_figures(odom: Sequence[Mapping[str, Any]],
     t = _stamps_s(odom)
     w, x, y, z = (np.asarray(float_column(odom, "pose", "pose", "orientation", k), float)
                   for k in "wxyz")
-    euler = pp.euler_angles(w, x, y, z)
+    euler = euler_angles(w, x, y, z)
     target, enabled = _targets(states, t, (float(euler[0][0]), float(euler[1][0]),
                                            float(euler[2][0])))
     d_elev = np.abs(euler[1] - target[1])

@@ -10,6 +10,7 @@ import pytest
 
 from hybrid_sitl.models import phase_plane as pp
 from hybrid_sitl.models.errors import ParameterError
+from hybrid_sitl.models.frames import euler_angles, quaternion_from_euler
 from hybrid_sitl.models.rigid_body import quat_from_axis_angle, quat_multiply
 
 DEG = math.pi / 180.0
@@ -82,25 +83,25 @@ def test_euler_angles_round_trip_and_frames() -> None:
     rng = np.random.default_rng(3)
     for _ in range(50):
         b, e, a = rng.uniform(-3, 3), rng.uniform(-1.5, 1.5), rng.uniform(-3, 3)
-        got = pp.euler_angles(*pp.quaternion_from_euler(b, e, a))
+        got = euler_angles(*quaternion_from_euler(b, e, a))
         assert np.allclose(got, (b, e, a), atol=1e-12)
     # nose east, level: the identity quaternion (ENU world, FLU body)
-    assert np.allclose(pp.quaternion_from_euler(0.0, 0.0, 90 * DEG), (1, 0, 0, 0), atol=1e-15)
+    assert np.allclose(quaternion_from_euler(0.0, 0.0, 90 * DEG), (1, 0, 0, 0), atol=1e-15)
     # arrays give the floats' values
-    q = np.array([pp.quaternion_from_euler(0.1 * i, 0.05 * i, 0.2 * i) for i in range(5)]).T
-    arr = pp.euler_angles(*q)
+    q = np.array([quaternion_from_euler(0.1 * i, 0.05 * i, 0.2 * i) for i in range(5)]).T
+    arr = euler_angles(*q)
     for i in range(5):
-        assert np.allclose([x[i] for x in arr], pp.euler_angles(*map(float, q[:, i])))
+        assert np.allclose([x[i] for x in arr], euler_angles(*map(float, q[:, i])))
 
 
 @pytest.mark.parametrize("axis, index", [((0, 1, 0), 1), ((0, 0, 1), 2)])
 def test_eq_3_5_is_the_rotation_about_the_body_axis(axis: tuple, index: int) -> None:
     """From a level target, a body turned by a about FLU y (z) has an eq. 3.5 error of a
     on that axis and none on the other: the FLU sign convention of the module."""
-    target = np.array(pp.quaternion_from_euler(0.0, 0.0, 40 * DEG))
+    target = np.array(quaternion_from_euler(0.0, 0.0, 40 * DEG))
     for a in (-0.5, -0.05, 0.02, 0.4):
         q = quat_multiply(target, quat_from_axis_angle(np.array(axis, float), a))
-        err = pp.errors_euler(*pp.euler_angles(*q), 0.0, 0.0, 40 * DEG)
+        err = pp.errors_euler(*euler_angles(*q), 0.0, 0.0, 40 * DEG)
         assert err[index] == pytest.approx(a, abs=1e-12)
         assert abs(err[3 - index]) < 1e-12 and abs(err[0]) < 1e-12
 
