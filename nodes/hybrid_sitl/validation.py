@@ -170,8 +170,8 @@ def _usu(name: str, section: str, *checks: Check) -> Case:
 
 def _deviation(paper_deg: float) -> Check:
     """The largest elevation or azimuth deviation, within a factor 1.5 (VALIDATION.md)."""
-    return Check.between("max attitude deviation", "max_attitude_deviation_deg",
-                         paper_deg / 1.5, paper_deg * 1.5, paper_deg, "deg")
+    return Check("max attitude deviation", "max_attitude_deviation_deg", paper_deg / 1.5,
+                 paper_deg * 1.5, paper_deg, "factor 1.5", "deg")
 
 
 def _impulse_bit(paper_n_s: float) -> Check:

@@ -13,8 +13,9 @@ import subprocess
 from pathlib import Path
 
 import pytest
+from user_node import run_with_user_node
 
-from conftest_graph import REPO, assert_no_orphans, cli
+from conftest_graph import REPO, assert_no_orphans
 
 SCENARIO = REPO / "params" / "phoenix_1a_flight.yaml"
 
@@ -36,21 +37,12 @@ def test_minimal_fc_flies_phoenix(tmp_path: Path, graph_env: dict) -> None:
     scenario = tmp_path / SCENARIO.name
     scenario.write_text(SCENARIO.read_text().replace("stall_timeout_s: 20.0",
                                                      "stall_timeout_s: 120.0"))
-    fc_log = (tmp_path / "minimal_fc.log").open("w")
-    fc = subprocess.Popen(["python3", str(REPO / "examples" / "minimal_fc.py"), "--ros-args",
-                           "--params-file", str(scenario)], env=user_env, cwd=tmp_path,
-                          stdout=fc_log, stderr=subprocess.STDOUT, text=True)
-    try:
-        summary = tmp_path / "summary.json"
-        res = cli(["run", str(scenario), "--without", "flight_computer", "--participant",
-                   "/minimal_fc", "--record", str(tmp_path / "bag"), "--no-report", "--quiet",
-                   "--summary-json", str(summary)], graph_env, timeout=1500)
-        assert res.returncode == 0, res.stdout + res.stderr
-    finally:
-        fc.terminate()
-        fc.wait(timeout=30)
-        fc_log.close()
-    out = (tmp_path / "minimal_fc.log").read_text()
+    summary = tmp_path / "summary.json"
+    res, out = run_with_user_node(
+        REPO / "examples" / "minimal_fc.py", scenario, graph_env, user_env, tmp_path,
+        ["--without", "flight_computer", "--participant", "/minimal_fc", "--record",
+         str(tmp_path / "bag"), "--no-report", "--quiet", "--summary-json", str(summary)])
+    assert res.returncode == 0, res.stdout + res.stderr
     data = json.loads(summary.read_text())
     names = [e["name"] for e in data["events"]]
     assert names == ["LAUNCH_DETECTED", "APOGEE", "MAIN_DEPLOYED", "LANDED"], (names, out)
@@ -74,20 +66,12 @@ def test_naive_fc_flight_ends_on_touchdown(tmp_path: Path, graph_env: dict) -> N
     says the flight computer never reported LANDED, and late messages are counted, with one
     warning at most."""
     user_env = setup_bash_env(graph_env)
-    log = (tmp_path / "naive_fc.log").open("w")
-    fc = subprocess.Popen(["python3", str(REPO / "tests" / "e2e" / "naive_fc.py"), "--ros-args",
-                           "--params-file", str(SCENARIO)], env=user_env, cwd=tmp_path,
-                          stdout=log, stderr=subprocess.STDOUT, text=True)
-    try:
-        summary = tmp_path / "summary.json"
-        res = cli(["run", str(SCENARIO), "--without", "flight_computer", "--participant",
-                   "/naive_fc", "--no-record", "--no-report", "--quiet",
-                   "--summary-json", str(summary)], graph_env, timeout=1500)
-        assert res.returncode == 0, res.stdout + res.stderr
-    finally:
-        fc.terminate()
-        fc.wait(timeout=30)
-        log.close()
+    summary = tmp_path / "summary.json"
+    res, _ = run_with_user_node(
+        REPO / "tests" / "e2e" / "naive_fc.py", SCENARIO, graph_env, user_env, tmp_path,
+        ["--without", "flight_computer", "--participant", "/naive_fc", "--no-record",
+         "--no-report", "--quiet", "--summary-json", str(summary)])
+    assert res.returncode == 0, res.stdout + res.stderr
     data = json.loads(summary.read_text())
     assert data["end_reason"] == "touchdown"
     assert data["fc_landed_time_s"] is None and data["events"] == []

@@ -2,6 +2,7 @@
 
     hybrid-sitl run SCENARIO [options]          fly a scenario (ROS graph or batch engine)
     hybrid-sitl validate [CASE ...]             the papers' cases against their tables
+    hybrid-sitl acs-study                       ACS limit cycle vs minimum impulse bit
     hybrid-sitl launch-file SCENARIO            the run as a ROS 2 YAML launch file
     hybrid-sitl bag info|verify|recover|export BAG   bag tools
     hybrid-sitl report BAG --out DIR            figures and index.html of a run
@@ -22,7 +23,7 @@ from hybrid_sitl import exit_codes
 from hybrid_sitl.params import ScenarioError
 
 # Modules of this package with ``register(subparsers)``; each sets ``func`` on its parser.
-COMMANDS = ("run", "validate", "launch_file", "bag", "report")
+COMMANDS = ("run", "validate", "acs_study", "launch_file", "bag", "report")
 
 
 def parser() -> argparse.ArgumentParser:
