@@ -11,7 +11,9 @@ rosgraph_msgs, from a shell that ran only ``source ros2_ws/install/setup.bash``.
 The lockstep contract it follows (README "Bring your own attitude controller"):
 1. Subscribe to ``/vehicle/odom`` RELIABLE; create the ``/clock`` subscription LAST, so the
    odometry of step k-1 is handled before tick k.
-2. On each ``/clock`` tick (sim time t_k): decide from the latest odometry, publish
+2. On each ``/clock`` tick (sim time t_k): decide from the odometry stamped before t_k
+   (step k-1's: the plant's step k may already be arriving, and using it would make the
+   run depend on message timing), publish
    ``hybrid_msgs/ThrusterCommand`` (only when it changes, one bool per thruster), then
    ``hybrid_msgs/StepDone`` version 2 with ``step = t_k / step_s``, this node's full name
    and the count of commands it published this step (``topics``/``counts``): consumers
@@ -62,16 +64,23 @@ class MinimalAcs(Node):
         self.pub_done = self.create_publisher(StepDone, "/sim/step_done", QOS)
         self.create_subscription(Odometry, "/vehicle/odom", self.on_odom, QOS)
         self.create_subscription(Clock, "/clock", self.on_tick, QOS)   # last: see docstring
-        self.odom: Odometry | None = None
+        self.odoms: list[Odometry] = []          # received, oldest first
+        self.odom: Odometry | None = None        # the one this tick uses
         self.target = None
         self.burns = {1: (0, 0.0), 2: (0, 0.0)}    # axis -> (torque sign, start time)
         self.sent: list[bool] | None = None
 
     def on_odom(self, msg: Odometry) -> None:
-        self.odom = msg
+        self.odoms.append(msg)
 
     def on_tick(self, msg: Clock) -> None:
-        t = msg.clock.sec + msg.clock.nanosec * 1e-9
+        t_ns = msg.clock.sec * 1_000_000_000 + msg.clock.nanosec
+        t = t_ns * 1e-9
+        while self.odoms:      # the latest odometry stamped before this tick
+            s = self.odoms[0].header.stamp
+            if s.sec * 1_000_000_000 + s.nanosec >= t_ns:
+                break
+            self.odom = self.odoms.pop(0)
         on = self.decide(t)
         count = 0
         if on != self.sent:

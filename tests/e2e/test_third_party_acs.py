@@ -45,8 +45,9 @@ def test_minimal_acs_flies_usu_case4(tmp_path: Path, graph_env: dict) -> None:
     assert data["late_messages"] == {}, data["late_messages"]
     assert data["acs_burns"] == 2 and 5.0 < data["max_attitude_deviation_deg"] < 13.5
     recs = list(read_bag(tmp_path / "bag"))
-    cmds = [r.msg for r in recs if r.topic == topics.THRUSTER_CMD]
-    assert cmds[0]["on"] == [True, False, True, False, False, False]   # pitch +, yaw + at once
+    cmds = [(r.t_ns, r.msg["on"]) for r in recs if r.topic == topics.THRUSTER_CMD]
+    assert cmds[0] == (0, [False] * 6)                          # step 0: no odometry yet
+    assert cmds[1] == (1_000_000, [True, False, True, False, False, False])  # pitch +, yaw +
     assert topics.ACS_STATE not in {r.topic for r in recs}              # ours did not run
     odom = [r.msg for r in recs if r.topic == topics.ODOM]
     late = [o["twist"]["twist"]["angular"] for o in odom[-1000:]]
