@@ -100,8 +100,8 @@ def _attitude_figures(odom: Sequence[Mapping[str, Any]],
     """The deviation and final-window figures from the truth (columns: flat float lists,
     so that tens of thousands of samples create no containers for the collector)."""
     t = _stamps_s(odom)
-    w, x, y, z = (np.asarray(float_column(odom, "pose", "pose", "orientation", k), float)
-                  for k in "wxyz")
+    orientation = column(odom, "pose", "pose", "orientation")    # the dicts, once
+    w, x, y, z = (np.asarray(float_column(orientation, k), float) for k in "wxyz")
     euler = euler_angles(w, x, y, z)
     target, enabled = _targets(states, t, (float(euler[0][0]), float(euler[1][0]),
                                            float(euler[2][0])))
