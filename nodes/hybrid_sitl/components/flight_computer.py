@@ -20,7 +20,8 @@ Publishes:
   (nothing at step 0: the message has no "no stage" value).
 - ``/fc/events`` FlightEvent: ``name`` (``components.flight_events``: what each detects),
   ``detail`` (what was detected in words, then ``key=value`` figures); ``/fc/state``
-  FlightState every step.
+  FlightState every step (version 2: with the body rates, gyro minus bias, for the
+  attitude controller).
 
 Services (``components.flight_services``; the nodes serve them as std_srvs/Trigger from
 ``services``): ``/fc/arm``, ``/fc/disarm``, ``/fc/launch``, ``/fc/abort``, each a method
@@ -228,6 +229,8 @@ class FlightComputer(Component):
         m["attitude_y"] = q.y
         m["attitude_z"] = q.z
         m["tilt_rad"] = att.tilt_rad(q)
+        m["body_rate_x_rad_s"], m["body_rate_y_rad_s"], m["body_rate_z_rad_s"] = \
+            self.estimator.body_rate_flu_rad_s
         m["chamber_pressure_pa"] = chamber_pa if math.isfinite(chamber_pa) else 0.0
         m["tank_pressure_pa"] = tank_pa if math.isfinite(tank_pa) else 0.0
         m["valve_position"] = float(commands.valve_position)
@@ -243,5 +246,6 @@ _FLIGHT_STATE: dict[str, Any] = dict.fromkeys((
     "header", "phase", "track_phase", "armed", "abort_reason", "flight_time_s", "altitude_m",
     "altitude_sigma_m", "vertical_velocity_m_s", "vertical_acceleration_m_s2",
     "accel_bias_m_s2", "apogee_altitude_m", "attitude_w", "attitude_x", "attitude_y",
-    "attitude_z", "tilt_rad", "chamber_pressure_pa", "tank_pressure_pa", "valve_position",
+    "attitude_z", "tilt_rad", "body_rate_x_rad_s", "body_rate_y_rad_s", "body_rate_z_rad_s",
+    "chamber_pressure_pa", "tank_pressure_pa", "valve_position",
     "igniter_fire", "drogue_deployed", "main_deployed"))

@@ -113,11 +113,13 @@ class FlightEstimator:
         # Q looked up per interval, for the ascent and the descent noise models
         self._noise = est.ProcessNoiseTable(params.kalman)
         self._noise_descent = est.ProcessNoiseTable(kalman_descent)
-        self.calibrating = True
+        # pad calibration (none for a stage whose estimator ran before: EstimatorParams)
+        self.calibrating = params.pad_calibration
         self.pad = PadCalibration()
         self.pad_altitude_asl_m: float | None = None   # the pad's pressure altitude
         self._gyro_bias = (0.0, 0.0, 0.0)
-        self.attitude = att.Attitude()
+        self.attitude = att.Attitude(*params.initial_attitude_wxyz)
+        self.body_rate_flu_rad_s = (0.0, 0.0, 0.0)   # last gyro sample minus its bias
         self.filter = est.VerticalFilter.from_state(est.initial_state(params.kalman))
         self._t_filter_s: float | None = None
         self._t_imu_s: float | None = None
@@ -196,6 +198,8 @@ class FlightEstimator:
                                     0.5 * (pz + wz) - bz, ts - self._t_imu_s)
         self._t_imu_s = ts
         self._omega_prev = (wx, wy, wz)
+        bx, by, bz = self._gyro_bias
+        self.body_rate_flu_rad_s = (wx - bx, wy - by, wz - bz)
         self._predict_to(ts, descending)
         self.axial_m_s2 = fx
         self.specific_force_m_s2 = math.sqrt(fx * fx + fy * fy + fz * fz)
