@@ -52,7 +52,7 @@ def test_corrupt_chunk_is_named(main_bag: Path, tmp_path: Path,
 
 def test_unknown_topic(main_bag: Path, capsys: pytest.CaptureFixture[str]) -> None:
     one_line_exit_2(["replay", str(main_bag), "--topics", "/vehicle/odom", "/no/such"],
-                    capsys, "no topic /no/such in the bag (topics: /acs/thruster_cmd")
+                    capsys, "no topic /no/such in the bag (topics: /acs/state, ")
 
 
 def test_bag_without_the_inputs_or_outputs(derived_bag: Callable[..., Path],
@@ -108,13 +108,7 @@ def test_manual_run_is_refused(derived_bag: Callable[..., Path], main_bag: Path,
     one_line_exit_2(["replay", str(bag), *INTO], capsys, "flown with --manual")
 
 
-def test_acs_controller_is_not_there_yet(main_bag: Path,
-                                         capsys: pytest.CaptureFixture[str]) -> None:
-    if importlib.util.find_spec("hybrid_sitl.components.acs_controller") is not None:
-        pytest.skip("the acs_controller component exists now: test its replay instead")
-    one_line_exit_2(["replay", str(main_bag), "--into", "acs_controller"], capsys,
-                    "--into acs_controller: no component is registered for it yet "
-                    "(hybrid_sitl.components.acs_controller does not exist)")
+def test_unknown_component(main_bag: Path, capsys: pytest.CaptureFixture[str]) -> None:
     one_line_exit_2(["replay", str(main_bag), "--into", "fc"], capsys,
                     "--into fc: no such component (registered: oxidiser_feed, motor")
     one_line_exit_2(["replay", str(main_bag), *INTO, "--component", "no_module:Fc"],

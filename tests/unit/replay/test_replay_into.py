@@ -194,3 +194,18 @@ def test_user_component_class(main_bag: Path, tmp_path: Path,
     assert rows["BARO_APOGEE"][1] == "-" and rows["BARO_APOGEE"][-1] == "APPEARED"
     t_new = float(rows["BARO_APOGEE"][2])
     assert 42.63 < t_new < 50.0           # after the true apogee, once 20 m below it
+
+
+def test_acs_controller_replays_bit_for_bit(tmp_path: Path,
+                                            capsys: pytest.CaptureFixture[str]) -> None:
+    """``--into acs_controller``: the attitude controller of a recorded USU case 4 (batch,
+    first 5 s: the first burns) reproduces its /acs/thruster_cmd and /acs/state exactly."""
+    bag = tmp_path / "case4"
+    scenario = PHOENIX.parent / "usu_acs_case4.yaml"
+    assert main(["run", str(scenario), "--engine", "batch", "--t-end", "5", "--record",
+                 str(bag), "--no-report"]) == 0
+    capsys.readouterr()
+    code, out, _ = run_cli(["replay", str(bag), "--into", "acs_controller"], capsys)
+    assert code == 0, out
+    assert "result: identical" in out
+    assert "/acs/thruster_cmd:" in out and "/acs/state:" in out
