@@ -46,7 +46,7 @@ motor:
     # motor node runs for its ACS thruster bank. Path relative to the repository root.
     mode: thrust_curve
     thrust_curve:
-      file: params/data/usu_main_engine_off.eng
+      file: data/usu_main_engine_off.eng
     default_ambient_pressure_pa: 0.0001   # vacuum until the first /vehicle/environment
     acs:
       count: 6                   # 2.2: six GOX-ABS thrusters, a +/- pair per axis

@@ -42,7 +42,7 @@ from hybrid_sitl import topics
 from hybrid_sitl.engine.batch import run_batch
 from hybrid_sitl.engine.record import Record
 from hybrid_sitl.models.frames import EulerAttitude
-from hybrid_sitl.params import load_yaml
+from hybrid_sitl.scenario import load_data
 
 __all__ = ["BITS_N_S", "THRUSTS_N", "PhaseTrack", "StudyPoint", "StudyResult",
            "estimate_variant", "point_scenario", "run_study"]
@@ -210,7 +210,7 @@ def run_study(out_dir: Path, *, thrusts_n: Sequence[float] = THRUSTS_N,
     """Run both sweeps (and the estimate comparison), write the JSON and the figures."""
     out = stream or sys.stdout
     say = progress or (lambda line: print(line, file=sys.stderr, flush=True))
-    base = load_yaml(BASE)
+    base = load_data(BASE)
     curve = base["motor"]["thrust_curve"]     # relative to the repository, wherever we run
     curve["file"] = str(REPO / curve["file"])
     jobs = [("thrust", f, 1.0) for f in thrusts_n] + [

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from hybrid_sitl.components.registry import COMPONENTS
+from hybrid_sitl.components.registry import COMPONENTS, node_component
 from hybrid_sitl.engine.batch import build_params, build_run, scenario_nodes
 from hybrid_sitl.engine.conductor import RunParams, SimClockParams
 from hybrid_sitl.models.errors import ParameterError
@@ -54,6 +54,7 @@ def load(path: str | Path, *, seed: int | None = None, t_end_s: float | None = N
             raise ScenarioError(f"{path}: --without {name}: the scenario runs no such node "
                                 f"(it runs: {', '.join(nodes)})")
     nodes = tuple(n for n in nodes if n not in without)
+    resolve_paths(path, data, nodes)
     where = "sim_clock"
     try:
         run, clock = build_run(data, seed, t_end_s)
@@ -67,6 +68,54 @@ def load(path: str | Path, *, seed: int | None = None, t_end_s: float | None = N
         raise ScenarioError(f"{path}: {section}.{exc}") from None
     check_thruster_counts(path, data, nodes)
     return Scenario(path, data, nodes, run, clock)
+
+
+def load_data(path: str | Path, text: str | None = None) -> dict[str, Any]:
+    """A scenario file's parameters (``params.load_yaml``) with its file-path parameters made
+    absolute (:func:`resolve_paths`), unvalidated: for the tools that edit a scenario before
+    running it (validation cases, studies, replays)."""
+    path = Path(path)
+    data = load_yaml(path, text)
+    resolve_paths(path, data, scenario_nodes(data))
+    return data
+
+
+def resolve_paths(path: Path, data: dict[str, Any], nodes: tuple[str, ...]) -> None:
+    """Make every file-path parameter (``Component.path_parameters``) absolute, a relative
+    one taken from the scenario file's directory, so the scenario runs from anywhere (the
+    launcher hands the resolved values to the graph's nodes)."""
+    for name in nodes:
+        section = data.get(name)
+        if not isinstance(section, dict):
+            continue
+        cls = node_component(name, section)
+        for dotted in getattr(cls, "path_parameters", ()):
+            *parents, leaf = dotted.split(".")
+            node: Any = section
+            for part in parents:
+                node = node.get(part) if isinstance(node, dict) else None
+            if isinstance(node, dict) and isinstance(node.get(leaf), str) and node[leaf] \
+                    and not Path(node[leaf]).is_absolute():
+                node[leaf] = str((path.parent / node[leaf]).resolve())
+
+
+def path_overrides(data: Mapping[str, Any], nodes: tuple[str, ...]) -> dict[str, Any]:
+    """The resolved file-path parameters per node, as nested ``ros__parameters`` mappings."""
+    out: dict[str, Any] = {}
+    for name in nodes:
+        section = data.get(name)
+        cls = node_component(name, section) if isinstance(section, dict) else None
+        for dotted in getattr(cls, "path_parameters", ()):
+            *parents, leaf = dotted.split(".")
+            node: Any = section
+            for part in parents:
+                node = node.get(part) if isinstance(node, dict) else None
+            if isinstance(node, dict) and leaf in node:
+                target = out.setdefault(name, {})
+                for part in parents:
+                    target = target.setdefault(part, {})
+                target[leaf] = node[leaf]
+    return out
 
 
 def _thruster_count(data: Mapping[str, Any], node: str) -> int | None:

@@ -30,7 +30,8 @@ import numpy as np
 
 from hybrid_sitl import topics
 from hybrid_sitl.engine.batch import BatchResult, run_batch
-from hybrid_sitl.params import ScenarioError, load_yaml
+from hybrid_sitl.params import ScenarioError
+from hybrid_sitl.scenario import load_data
 from hybrid_sitl.summary import json_safe
 from hybrid_sitl.timebase import ns_to_s
 
@@ -241,7 +242,7 @@ def series(result: BatchResult, t0_s: float = 0.0) -> dict[str, np.ndarray]:
 # ------------------------------------------------------------------ running
 def case_scenario(case: Case, mode: str | None) -> dict[str, Any]:
     """The case's scenario with the tank model set to ``mode`` (None: as written)."""
-    scenario = load_yaml(case.scenario)
+    scenario = load_data(case.scenario)
     if mode is not None:
         scenario = copy.deepcopy(scenario)
         scenario.setdefault("oxidiser_feed", {})["mode"] = mode

@@ -23,7 +23,7 @@ from hybrid_sitl.io import read_bag
 from conftest_graph import REPO, assert_no_orphans
 
 SCENARIO = REPO / "params" / "usu_acs_case4.yaml"
-CURVE = "params/data/usu_main_engine_off.eng"
+CURVE = "data/usu_main_engine_off.eng"
 
 
 @pytest.mark.slow
@@ -33,7 +33,7 @@ def test_minimal_acs_flies_usu_case4(tmp_path: Path, graph_env: dict) -> None:
     the lockstep sees no late message: its counted commands were all waited for."""
     user_env = setup_bash_env(graph_env)
     scenario = tmp_path / SCENARIO.name            # the thrust curve found from anywhere
-    scenario.write_text(SCENARIO.read_text().replace(CURVE, str(REPO / CURVE)))
+    scenario.write_text(SCENARIO.read_text().replace(CURVE, str(REPO / "params" / CURVE)))
     summary = tmp_path / "summary.json"
     res, out = run_with_user_node(
         REPO / "examples" / "minimal_acs.py", scenario, graph_env, user_env, tmp_path,

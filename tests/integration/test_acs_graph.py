@@ -18,7 +18,7 @@ from hybrid_sitl.summary import physical
 from conftest_graph import REPO, assert_no_orphans, cli
 
 SCENARIO = REPO / "params" / "usu_acs_case4.yaml"
-CURVE = "params/data/usu_main_engine_off.eng"
+CURVE = "data/usu_main_engine_off.eng"
 
 
 @pytest.mark.slow
@@ -26,7 +26,7 @@ def test_isolated_acs_controller_graph_equals_batch(tmp_path: Path, graph_env: d
     """Every message of /acs/state, /acs/thruster_cmd, /acs/thruster_state and the vehicle's
     topics, and the summary, are the batch engine's (the first burns start at step 1)."""
     scenario = tmp_path / SCENARIO.name
-    scenario.write_text(SCENARIO.read_text().replace(CURVE, str(REPO / CURVE)))
+    scenario.write_text(SCENARIO.read_text().replace(CURVE, str(REPO / "params" / CURVE)))
     bag, summary = tmp_path / "bag", tmp_path / "summary.json"
     res = cli(["run", str(scenario), "--t-end", "3", "--isolate", "acs_controller",
                "--record", str(bag), "--no-report", "--quiet", "--summary-json", str(summary)],

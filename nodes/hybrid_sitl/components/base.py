@@ -66,6 +66,9 @@ class Component(ABC):
     #: ``hybrid_sitl.messages.canonical`` makes of it (all fields, Python scalars, lists):
     #: the batch engine then records and delivers it as it is instead of copying it.
     canonical_outputs: ClassVar[bool] = False
+    #: parameters (dotted names) that are file paths: a relative one in a scenario file is
+    #: relative to that file's directory (``hybrid_sitl.scenario.resolve_paths``)
+    path_parameters: ClassVar[tuple[str, ...]] = ()
     #: std_srvs/Trigger services the node offers: service name -> the name of a method
     #: ``method(t_ns) -> (success, message)`` called with the current step's time.
     services: ClassVar[dict[str, str]] = {}

@@ -196,6 +196,7 @@ class Motor(Component):
     # Every message is built with all its fields, in .msg order, as Python scalars and
     # lists (tests/unit/motor/test_motor_component.py checks it against canonical()).
     canonical_outputs: ClassVar[bool] = True
+    path_parameters: ClassVar[tuple[str, ...]] = ("thrust_curve.file",)
 
     def __init__(self, params: MotorParams, seed: int = 0,
                  table: thermochem.ThermoTable | None = None) -> None:

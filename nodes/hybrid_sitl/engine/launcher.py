@@ -148,6 +148,10 @@ class Launcher:
                CLOCK_NODE: {"ros__parameters": clock}}
         if run.manual:
             out["flight_computer"] = {"ros__parameters": {"countdown": {"manual": True}}}
+        from hybrid_sitl.scenario import path_overrides
+
+        for name, params in path_overrides(run.scenario, run.nodes).items():
+            out.setdefault(name, {"ros__parameters": {}})["ros__parameters"].update(params)
         if run.seed is not None:   # beat a node-specific seed in the scenario too
             for name in run.nodes:
                 out.setdefault(name, {"ros__parameters": {}})["ros__parameters"]["seed"] = \

@@ -37,7 +37,8 @@ from hybrid_sitl.engine.stepper import Stepper
 from hybrid_sitl.io.bags import BagError, BagInfo, bag_info, read_bag
 from hybrid_sitl.io.bags.metadata import COMMAND_LINE, SCENARIO_FILE, SCENARIO_YAML, SEED
 from hybrid_sitl.models.errors import ParameterError
-from hybrid_sitl.params import ScenarioError, load_yaml, parse_value
+from hybrid_sitl.params import ScenarioError, parse_value
+from hybrid_sitl.scenario import load_data
 from hybrid_sitl.timebase import NS_PER_S, s_to_ns
 from hybrid_sitl.topics import CLOCK_TOPIC
 
@@ -120,14 +121,14 @@ def _component(node: str, override: str | None) -> type[Component]:
 def _scenario(info: BagInfo, scenario: Path | None) -> tuple[dict[str, Any], str]:
     """The recorded run's scenario (from --scenario or the bag) and a name for errors."""
     if scenario is not None:
-        return load_yaml(scenario), str(scenario)
+        return load_data(scenario), str(scenario)
     text = info.custom_data.get(SCENARIO_YAML)
     if not text:
         raise ScenarioError(f"{info.path}: the bag carries no scenario (custom_data "
                             f"{SCENARIO_YAML}); give the run's parameters with --scenario FILE")
     name = info.custom_data.get(SCENARIO_FILE) or "scenario"
     where = f"{info.path} (recorded {name})"
-    return load_yaml(Path(where), text), where
+    return load_data(Path(where), text), where
 
 
 def _check_topics(info: BagInfo, node: str, inputs: Iterable[str],

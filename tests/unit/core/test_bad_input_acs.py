@@ -11,7 +11,9 @@ import pytest
 from hybrid_sitl.cli import main
 
 REPO = Path(__file__).resolve().parents[3]
-CASE4 = (REPO / "params" / "usu_acs_case4.yaml").read_text()
+# the case-4 scenario, its relative thrust-curve path made absolute (the copies live in tmp)
+CASE4 = (REPO / "params" / "usu_acs_case4.yaml").read_text().replace(
+    "file: data/", f"file: {REPO / 'params' / 'data'}/")
 LAYOUT_Y = "      direction_y: [0.0, 0.0, -1.0, 1.0, 0.0, 0.0]"
 
 

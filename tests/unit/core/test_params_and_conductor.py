@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Literal
 
 import pytest
@@ -115,3 +116,19 @@ def test_graph_plan_counts_readers_and_per_step_inputs() -> None:
     assert g["nodes"]["toy_plant"]["subscribers"][topics.ODOM] == 2
     assert g["nodes"]["toy_fc"]["subscribers"][topics.FC_EVENTS] == 2
     assert topics.CLOCK_TOPIC in g["topics"] and topics.STEP_DONE in g["topics"]
+
+
+def test_relative_file_parameters_follow_the_scenario_file(tmp_path: Path) -> None:
+    """A relative thrust-curve path is read from the scenario file's directory, whatever
+    the current directory; the launcher hands the resolved path to the graph's motor."""
+    from hybrid_sitl.scenario import load, path_overrides
+
+    (tmp_path / "curves").mkdir()
+    (tmp_path / "curves" / "m.eng").write_text("T 75 500 0 1.5 3.0 X\n0.5 1000.0\n1.0 0.0\n")
+    scenario = tmp_path / "s.yaml"
+    scenario.write_text("motor:\n  ros__parameters:\n    mode: thrust_curve\n"
+                        "    thrust_curve:\n      file: curves/m.eng\n")
+    scen = load(scenario)
+    want = str(tmp_path / "curves" / "m.eng")
+    assert scen.data["motor"]["thrust_curve"]["file"] == want
+    assert path_overrides(scen.data, scen.nodes) == {"motor": {"thrust_curve": {"file": want}}}
