@@ -15,6 +15,8 @@ def register(sub: Any) -> None:
     lf.add_argument("scenario", type=Path)
     lf.add_argument("--out", type=Path, help="default: SCENARIO.launch.yaml")
     lf.add_argument("--bag", type=Path, help="bag the recorder creates (default bags/...)")
+    lf.add_argument("--isolate", action="append", default=[], metavar="NODE",
+                    help="an entry of its own for NODE ('all': every node), as run --isolate")
     lf.set_defaults(func=cmd_launch_file)
 
 
@@ -26,5 +28,6 @@ def cmd_launch_file(args: argparse.Namespace) -> int:
     scen = scenario_mod.load(args.scenario)
     out = args.out or args.scenario.with_suffix(".launch.yaml")
     bag = args.bag or default_bag(args.scenario)
-    print(write_launch_file(scen.path, scen.data, scen.nodes, out, bag))
+    print(write_launch_file(scen.path, scen.data, scen.nodes, out, bag,
+                            (*scen.clock.isolate, *args.isolate)))
     return 0
