@@ -24,7 +24,7 @@ import sys
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, TextIO
+from typing import TYPE_CHECKING, Any, Literal, TextIO
 
 import numpy as np
 
@@ -90,6 +90,9 @@ class Case:
     time_zero_event: str = ""
     plot_marks: Callable[[], PlotMarks] | None = None   # built lazily (matplotlib import)
     plot_t_max_s: float | None = None
+    # the figure of the case: the static fires' thrust and pressures against the paper's
+    # points, or one of the run report's figures (io/report_figures.py) of the first run
+    figure: Literal["static_fire", "trajectory", "acs_phase_plane"] = "static_fire"
 
 
 @dataclass(frozen=True, slots=True)
@@ -116,6 +119,7 @@ class RunResult:
     checks: list[CheckResult]
     summary: dict[str, Any] = field(repr=False)
     series: dict[str, np.ndarray] = field(repr=False)
+    records: list[Any] = field(repr=False, default_factory=list)   # for report figures
 
     @property
     def passed(self) -> bool:
@@ -163,11 +167,18 @@ CASES: dict[str, Case] = {
 }
 
 
+CASES["stanford_3in_flight"] = Case(
+    "stanford_3in_flight", PARAMS / "stanford_3in_flight.yaml",
+    (Check.relative("apogee (barometric)", "apogee_m", 2871.0, 0.15, "m"),),
+    source="Stanford 3-inch N2O / Al-paraffin rocket, flight (G-Wiz barometric apogee)",
+    tank_modes=(), figure="trajectory")
+
+
 def _usu(name: str, section: str, *checks: Check) -> Case:
     """A USU ACS thesis case (chapter 6): one run as written (no tank)."""
     return Case(name, PARAMS / f"{name}.yaml", checks,
                 source=f"USU ACS thesis section {section} (3-DOF attitude, 450 km)",
-                tank_modes=())
+                tank_modes=(), figure="acs_phase_plane")
 
 
 def _deviation(paper_deg: float) -> Check:
@@ -259,7 +270,8 @@ def run_case(case: Case, progress: Callable[[str, float], None] | None = None
         result = run_batch(case_scenario(case, mode), scenario_name=case.name, progress=cb)
         values = measures(result.summary, case.time_zero_event)
         out.append(RunResult(case.name, label, values, evaluate(case.checks, values),
-                             result.summary, series(result, values["t0_s"])))
+                             result.summary, series(result, values["t0_s"]),
+                             result.records if case.figure != "static_fire" else []))
     return out
 
 
@@ -271,10 +283,12 @@ def _fmt(v: float | None, scale: float) -> str:
     return f"{x:.4g}" if abs(x) < 1e5 else f"{x:.6g}"
 
 
-def format_table(runs: Sequence[RunResult]) -> str:
-    """The comparison table: case, run, quantity, paper, ours, difference, tolerance, result."""
-    head = ("case", "run", "quantity", "paper", "ours", "difference", "tolerance", "result")
-    rows = [head]
+TABLE_HEAD = ("case", "run", "quantity", "paper", "ours", "difference", "tolerance", "result")
+
+
+def table_rows(runs: Sequence[RunResult]) -> list[tuple[str, ...]]:
+    """One row per check of every run (the columns of :data:`TABLE_HEAD`)."""
+    rows = []
     for run in runs:
         for cr in run.checks:
             c = cr.check
@@ -287,6 +301,13 @@ def format_table(runs: Sequence[RunResult]) -> str:
                          _fmt(cr.ours, c.scale) + unit,
                          (f"{diff * c.scale:+.4g}{unit}{rel}" if math.isfinite(diff) else "-"),
                          c.tolerance, "pass" if cr.passed else "FAIL"))
+    return rows
+
+
+def format_table(runs: Sequence[RunResult]) -> str:
+    """The comparison table: case, run, quantity, paper, ours, difference, tolerance, result."""
+    head = TABLE_HEAD
+    rows = [head, *table_rows(runs)]
     widths = [max(len(r[i]) for r in rows) for i in range(len(head))]
     lines = ["  ".join(cell.ljust(w) for cell, w in zip(r, widths, strict=True)).rstrip()
              for r in rows]
@@ -294,7 +315,42 @@ def format_table(runs: Sequence[RunResult]) -> str:
     return "\n".join(lines)
 
 
+BEGIN, END = "<!-- BEGIN hybrid-sitl validate -->", "<!-- END hybrid-sitl validate -->"
+
+
+def markdown_table(runs: Sequence[RunResult]) -> str:
+    """The comparison table as Markdown (a failed check in bold)."""
+    lines = ["| " + " | ".join(TABLE_HEAD) + " |", "|" + "---|" * len(TABLE_HEAD)]
+    for row in table_rows(runs):
+        cells = [c.replace("|", "/") for c in row]
+        if cells[-1] == "FAIL":
+            cells[-1] = "**FAIL**"
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def write_markdown(path: Path, runs: Sequence[RunResult]) -> None:
+    """Put the table into ``path`` between its BEGIN/END markers (or write the file)."""
+    table = f"{BEGIN}\n{markdown_table(runs)}\n{END}"
+    text = path.read_text() if path.exists() else ""
+    if BEGIN in text and END in text:
+        head, _, rest = text.partition(BEGIN)
+        text = head + table + rest.partition(END)[2]
+    else:
+        text = table + "\n"
+    path.write_text(text)
+
+
 def _plot(case: Case, runs: Sequence[RunResult], out_dir: Path) -> Path:
+    if case.figure != "static_fire":
+        from hybrid_sitl.io import report_figures
+        from hybrid_sitl.io.report_data import RunData
+
+        fig = getattr(report_figures, case.figure)(RunData(runs[0].records))
+        path = out_dir / f"{case.name}.png"
+        fig.suptitle(f"{case.name}: {case.source}", fontsize=9)
+        fig.savefig(path, format="png")
+        return path
     from hybrid_sitl.io.validation_plots import PlotMarks, RunSeries, plot_static_fire
     marks = case.plot_marks() if case.plot_marks is not None else PlotMarks()
     data = [RunSeries(f"ours, {r.label} tank" if case.tank_modes else "ours",
@@ -318,8 +374,10 @@ def _write_json(case: Case, runs: Sequence[RunResult], out_dir: Path) -> Path:
     return path
 
 
-def run_validation(cases: list[str], out_dir: Path, stream: TextIO | None = None) -> int:
-    """Run ``cases`` (all of ``CASES`` when empty), print the table, save plots and JSON.
+def run_validation(cases: list[str], out_dir: Path, stream: TextIO | None = None,
+                   markdown: Path | None = None) -> int:
+    """Run ``cases`` (all of ``CASES`` when empty), print the table, save plots and JSON
+    (and the table into ``markdown``: ``docs/validation.md``).
 
     Returns 0 when every check of every run passed, else 1. An unknown case name raises
     ``ScenarioError`` (the CLI turns it into one line and exit 2).
@@ -353,6 +411,8 @@ def run_validation(cases: list[str], out_dir: Path, stream: TextIO | None = None
               f" (plot {png}, summary {js})", file=sys.stderr, flush=True)
         all_runs.extend(runs)
     print(format_table(all_runs), file=out)
+    if markdown is not None:
+        write_markdown(markdown, all_runs)
     failed = [r for r in all_runs if not r.passed]
     print(f"\n{len(all_runs) - len(failed)} of {len(all_runs)} runs passed every check; "
           f"plots and summaries in {out_dir}", file=out)
