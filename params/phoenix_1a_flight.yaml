@@ -1,6 +1,6 @@
 # phoenix_1a_flight: the default `make run`. UKZN's Phoenix-1A demonstrator with the PV-1
 # motor, from the pad through drogue and main to landing, in 6-DOF. HRPC paper
-# (/work/shared/papers/hrpc_hybrid_motor_performance_2017.txt) section 1 (airframe) and
+# (the HRPC motor-performance paper, 2017) section 1 (airframe) and
 # section 4 / Table 2 (motor). The real flight (Overberg, 2014) reached 2.5 km after the
 # nozzle was damaged shortly after ignition; the prediction for the oxidiser load on board
 # was 6 km (section 4). This scenario is the NOMINAL flight: it should land near 6 km.
@@ -44,7 +44,7 @@
 #   1.5 m cross chute); main at 457.2 m (1500 ft, the FC default), CdS 22 m^2 (about 7 m/s,
 #   a 6 m canopy at Cd 0.78). Sizes not given in the paper.
 # - Sensors: the FC reads an IMU at 200 Hz (16 g), a barometer at 50 Hz and GPS at 5 Hz
-#   (DESIGN.md sensor models, their default noise).
+#   (docs/design.md sensor models, their default noise).
 /**:
   ros__parameters:
     # Bus period 20 ms (graph speed). The motor integrates the injector against its own

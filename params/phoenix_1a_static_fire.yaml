@@ -1,7 +1,7 @@
 # phoenix_1a_static_fire: UKZN Phoenix-1A's PV-1 flight motor on the test stand (no vehicle),
 # HRPC paper (Genevieve, Pitot de la Beaujardiere, Brooks, "A Computational Tool for
 # Predicting Hybrid Rocket Motor Performance", 2017) section 4, Table 2; targets in the
-# project's validation cases (VALIDATION.md). Hot-fire test (August 2013): peak thrust 3156.9 N
+# project's validation cases (docs/validation.md). Hot-fire test (August 2013): peak thrust 3156.9 N
 # at 2.2 s with 36.8 bar chamber pressure, steady about 10 s until the liquid N2O ran out.
 #
 # Sources: "HRPC" = the paper's list of model inputs i)-x) (section 4); "Table 2" = PV-1
@@ -24,14 +24,14 @@
 #   identical: one 6.60 mm (ideal) / 6.63 mm (real) orifice, 3.42e-5 / 3.45e-5 m2 (rho is
 #   each tank model's fill liquid density, 743.4 / 730.5 kg/m3).
 # Consequence, not a tuning: the as-tested feed delivers about 1.25 kg/s, so our chamber
-# pressure is below the test's 36.8 bar, as HRPC's own prediction was (VALIDATION.md).
+# pressure is below the test's 36.8 bar, as HRPC's own prediction was (docs/validation.md).
 #
 # Time zero of the paper's curves is taken as the main-valve opening (FC event
 # VALVE_OPENED); the validation runner shifts our times by it.
 
 /**:
   ros__parameters:
-    step_s: 0.005                # bus period (DESIGN.md default)
+    step_s: 0.005                # bus period (docs/design.md default)
     seed: 0
 
 sim_clock:

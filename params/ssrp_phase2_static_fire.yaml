@@ -2,7 +2,7 @@
 # modelled it (HRPC paper, Genevieve et al., "A Computational Tool for Predicting Hybrid
 # Rocket Motor Performance", 2017: section 3.3, Table 1 and assumptions 1-5), on a test
 # stand (no vehicle).
-# Targets (VALIDATION.md): peak thrust 4500-6500 N (reported: above 5000 N, HRPC higher
+# Targets (docs/validation.md): peak thrust 4500-6500 N (reported: above 5000 N, HRPC higher
 # than Karabeyoglu's 5000 N); liquid phase ends 10-15 s (Karabeyoglu 11.2 s, HRPC 13.8 s).
 #
 # Sources: "Table 1" / "A1".."A5" = HRPC section 3.3's table and numbered assumptions;
@@ -18,7 +18,7 @@
 
 /**:
   ros__parameters:
-    step_s: 0.005                # bus period (DESIGN.md default)
+    step_s: 0.005                # bus period (docs/design.md default)
     seed: 0
 
 sim_clock:
@@ -72,7 +72,7 @@ motor:
       outer_diameter_m: 0.151    # Table 1
       port_diameter_m: 0.069     # Table 1, one port (cylindrical, as HRPC modelled it)
       # Assumed: 40 % aluminised paraffin at 1250 kg/m3, the density the Stanford paper
-      # gives for the same fuel (VALIDATION.md stanford_3in_flight); HRPC does not give it.
+      # gives for the same fuel (docs/validation.md stanford_3in_flight); HRPC does not give it.
       density_kg_m3: 1250.0
       regression_a: 0.1705e-3    # A1: paraffin/N2O 0.155e-3 raised 10 % for aluminium
       regression_n: 0.5          # A1

@@ -1,7 +1,7 @@
 # stanford_3in_flight: the Stanford 3-inch N2O / 40 % Al-paraffin sounding rocket (Mojave,
 # November 2004) flown from the pad through drogue and main to landing, in 6-DOF.
-# Source: /work/shared/papers/stanford_3in_n2o_al_paraffin_rocket.txt ("Stanford") and
-# ../shared/VALIDATION.md. Reported flight: apogee 2871 m above ground (G-Wiz, barometric),
+# Source: the Stanford 3-inch rocket paper ("Stanford") and
+# docs/validation.md. Reported flight: apogee 2871 m above ground (G-Wiz, barometric),
 # 2723 m from integrated acceleration (Stanford section V). Target: within 15 % of 2871 m
 # (tests/validation/test_flights.py). Result (batch, seed 0): 3032 m, +5.6 %.
 #

@@ -2,8 +2,8 @@
 # the nominal post-burn decay of Table 4.1, the thesis' case 1: S. R. Bennett, "Control and
 # Stability of Upper Stage Launch Vehicle with Hybrid Arc-Ignition Attitude Control System",
 # MSc thesis, Utah State University, 2019
-# (/work/shared/papers/usu_hybrid_acs_upper_stage_2019.txt), section 6.1.
-# Targets (/work/shared/VALIDATION.md): does not stabilise (not within the +/-3 deg envelope
+# (the USU ACS thesis), section 6.1.
+# Targets (docs/validation.md): does not stabilise (not within the +/-3 deg envelope
 # over its last 20 s), largest elevation/azimuth deviation within a factor 1.5 of the
 # reported 82 deg (minimum impulse bit reported: 39 N s, section 6.1.1).
 #

@@ -2,8 +2,8 @@
 # (7.53 N) and the modified 5 ms decay, the thesis' case 3: S. R. Bennett, "Control and
 # Stability of Upper Stage Launch Vehicle with Hybrid Arc-Ignition Attitude Control System",
 # MSc thesis, Utah State University, 2019
-# (/work/shared/papers/usu_hybrid_acs_upper_stage_2019.txt), section 6.3.
-# Targets (/work/shared/VALIDATION.md): largest elevation/azimuth deviation within a factor
+# (the USU ACS thesis), section 6.3.
+# Targets (docs/validation.md): largest elevation/azimuth deviation within a factor
 # 1.5 of the reported 19 deg (minimum impulse bit reported: 7.50 N s).
 #
 # The same stage, thrusters, controller and slosh in all five USU files; what differs is

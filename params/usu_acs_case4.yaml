@@ -1,8 +1,8 @@
 # usu_acs_case4: the USU upper stage stabilised by its hybrid ACS at 95 % less thrust
 # (1.51 N), the thesis' case 4: S. R. Bennett, "Control and Stability of Upper Stage Launch
 # Vehicle with Hybrid Arc-Ignition Attitude Control System", MSc thesis, Utah State
-# University, 2019 (/work/shared/papers/usu_hybrid_acs_upper_stage_2019.txt), section 6.4.
-# Targets (/work/shared/VALIDATION.md): reaches and holds the +/-3 deg envelope over its last
+# University, 2019 (the USU ACS thesis), section 6.4.
+# Targets (docs/validation.md): reaches and holds the +/-3 deg envelope over its last
 # 20 s, largest elevation/azimuth deviation within a factor 1.5 of the reported 9 deg,
 # minimum impulse bit 1.57 N s.
 #

@@ -2,8 +2,8 @@
 # modified 5 ms decay, the thesis' sub-1-Newton case: S. R. Bennett, "Control and Stability
 # of Upper Stage Launch Vehicle with Hybrid Arc-Ignition Attitude Control System", MSc
 # thesis, Utah State University, 2019
-# (/work/shared/papers/usu_hybrid_acs_upper_stage_2019.txt), section 6.5 (a point of
-# Fig. 6.17 only). Reported: minimum impulse bit 0.752 N s (/work/shared/VALIDATION.md).
+# (the USU ACS thesis), section 6.5 (a point of
+# Fig. 6.17 only). Reported: minimum impulse bit 0.752 N s (docs/validation.md).
 #
 # The same stage, thrusters, controller and slosh in all five USU files; what differs is
 # marked "CASE:". Sources: "Table 2.1" (vehicle), "Table 4.1/4.2" (thruster), "Table 6.1"

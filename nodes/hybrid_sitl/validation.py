@@ -1,7 +1,7 @@
 """``hybrid-sitl validate``: run the papers' validation cases and compare with the papers.
 
 Each case (``CASES``) is a scenario file under ``params/`` plus its target checks from
-``../shared/VALIDATION.md``. A case runs in the batch engine once per tank model it lists
+``docs/validation.md``. A case runs in the batch engine once per tank model it lists
 (``tank_modes``: the oxidiser feed's ``mode`` is overridden to ``ideal`` and ``real``; a
 case without a tank lists ``()`` and runs once as written). For every run the runner prints
 one table row per check (case, run, quantity, paper, ours, difference, tolerance, pass or
@@ -182,7 +182,7 @@ def _usu(name: str, section: str, *checks: Check) -> Case:
 
 
 def _deviation(paper_deg: float) -> Check:
-    """The largest elevation or azimuth deviation, within a factor 1.5 (VALIDATION.md)."""
+    """The largest elevation or azimuth deviation, within a factor 1.5 (docs/validation.md)."""
     return Check("max attitude deviation", "max_attitude_deviation_deg", paper_deg / 1.5,
                  paper_deg * 1.5, paper_deg, "factor 1.5", "deg")
 

@@ -5,7 +5,7 @@
 #       --dispersions params/dispersions/phoenix_1a.yaml --runs 200 --out reports/mc_phoenix
 #
 # Format as params/dispersions/stanford_3in.yaml. The spreads are our estimates (HRPC,
-# /work/shared/papers/hrpc_hybrid_motor_performance_2017.txt, gives none), each with its
+# the HRPC motor-performance paper (2017), gives none), each with its
 # reason.
 dispersions:
   # Load: 20.8 kg (HRPC input i)) on a load cell: +-0.2 kg (1 %).

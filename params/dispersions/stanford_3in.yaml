@@ -8,7 +8,7 @@
 # defaults to the scenario's value; uniform: low/high; triangular: low/mode/high) and
 # optional bounds that truncate it (they must contain its mean). The spreads are our
 # estimates of what varies from one launch to the next, each with its reason; the paper
-# (Stanford, /work/shared/papers/stanford_3in_n2o_al_paraffin_rocket.txt) gives none.
+# (Stanford, the Stanford 3-inch rocket paper) gives none.
 dispersions:
   # Load: 1.66 kg (Table 2), weighed on a field scale: +-30 g (1 sigma, ~2 %).
   oxidiser_feed.tank.n2o_mass_kg: {distribution: normal, std: 0.03, bounds: [1.55, 1.75]}

@@ -1,4 +1,4 @@
-"""Feed-only blowdowns of the PV-1 and SSRP loads (HRPC sections 3.3 and 4; VALIDATION.md).
+"""Feed-only blowdowns of the PV-1 and SSRP loads (HRPC sections 3.3 and 4; docs/validation.md).
 
 The feed is run without the motor: the chamber pressure is prescribed, either fixed or
 "quasi-steady", Pc = K mdot_ox with K = Pc_design / mdot_design (a choked chamber at constant
@@ -123,7 +123,7 @@ def test_pv1_fill_temperatures() -> None:
 
 @pytest.mark.parametrize("mode", ["ideal", "real"])
 def test_pv1_liquid_depletion_in_target(results: dict[str, float], mode: str) -> None:
-    """VALIDATION.md: PV-1 liquid depletion between 9 and 14 s (test: about 10 s)."""
+    """docs/validation.md: PV-1 liquid depletion between 9 and 14 s (test: about 10 s)."""
     assert 9.0 <= results[f"pv1_{mode}"] <= 14.0
 
 
@@ -136,6 +136,6 @@ def test_real_tank_is_closer_to_the_pv1_test(results: dict[str, float]) -> None:
 
 @pytest.mark.parametrize("mode", ["ideal", "real"])
 def test_ssrp_liquid_depletion_in_target(results: dict[str, float], mode: str) -> None:
-    """VALIDATION.md: SSRP liquid depletion between 10 and 15 s (11.2 s Karabeyoglu, 13.8 s
+    """docs/validation.md: SSRP liquid depletion between 10 and 15 s (11.2 s Karabeyoglu, 13.8 s
     HRPC), with the assumed 20 kg load."""
     assert 10.0 <= results[f"ssrp_{mode}"] <= 15.0

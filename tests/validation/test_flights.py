@@ -1,6 +1,6 @@
 """Full SITL flights in the batch engine: pad, burn, drogue, main, landing (issue 5).
 
-Scenarios: ``params/stanford_3in_flight.yaml`` (Stanford paper, VALIDATION.md) and
+Scenarios: ``params/stanford_3in_flight.yaml`` (Stanford paper, docs/validation.md) and
 ``params/phoenix_1a_flight.yaml`` (HRPC section 1 airframe, PV-1 motor of section 4). Every
 input and assumption is written in the scenario files. 10 ms bus, seed 0. Measured
 (batch engine):
@@ -48,7 +48,7 @@ FLIGHTS = (STANFORD, PHOENIX)
 ORDER = ("LAUNCH_DETECTED", "BURNOUT", "APOGEE", "DROGUE_DEPLOYED", "MAIN_DEPLOYED", "LANDED")
 
 STANFORD_APOGEE_BARO_M = 2871.0      # Stanford section V (G-Wiz, barometric)
-STANFORD_APOGEE_TOL = 0.15           # VALIDATION.md
+STANFORD_APOGEE_TOL = 0.15           # docs/validation.md
 PHOENIX_PREDICTED_APOGEE_M = 6000.0  # HRPC section 4
 PHOENIX_APOGEE_TOL = 0.20
 
@@ -169,7 +169,7 @@ def test_run_plot_writes_pngs(tmp_path: Path) -> None:
 @pytest.mark.slow
 def test_stanford_apogee_within_15_percent() -> None:
     """Stanford section V: 2871 m AGL (barometric). Ours 3032 m (truth), +5.6 %;
-    tolerance 15 % (VALIDATION.md)."""
+    tolerance 15 % (docs/validation.md)."""
     s = _flight(STANFORD).summary
     assert s["apogee_m"] == pytest.approx(STANFORD_APOGEE_BARO_M, rel=STANFORD_APOGEE_TOL)
 

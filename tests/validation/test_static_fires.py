@@ -1,4 +1,4 @@
-"""Coupled static fires: feed + motor + flight computer in the batch engine (VALIDATION.md).
+"""Coupled static fires: feed + motor + flight computer in the batch engine (docs/validation.md).
 
 Both scenarios (``params/phoenix_1a_static_fire.yaml``, ``params/ssrp_phase2_static_fire.yaml``)
 run the full ignition sequence on a test stand (igniter at 2.0 s, main valve 0.3 s later,
@@ -23,7 +23,7 @@ loss, 1.556 kg/s into 36.8 bar: HRPC's "designed/calculated" values) and run as 
   peak and 3757 N (+19 %) at the start of the burn, 34.7 bar and 3522 N 2.2 s after valve
   opening (real tank), depletion at 11.3 s (real) / 12.8 s (ideal): pressure and liquid
   phase right, thrust 12-19 % high. HRPC's own model also under-predicted the chamber
-  pressure (VALIDATION.md).
+  pressure (docs/validation.md).
 - liquid depletion ~10 s / 15.5 s, 13.7 s / +5.5 s, +3.7 s / 9-14 s: the real-fluid tank
   passes, the ideal-gas tank fails (xfail, strict): its Perry-property ullage holds 2.2 kg
   less vapour (1.77 vs 3.95 kg), so 2.2 kg more liquid at the same flow, HRPC's "prolonged
@@ -178,7 +178,7 @@ def test_pv1_liquid_depletion(mode: str) -> None:
 
 @pytest.mark.slow
 def test_pv1_real_tank_is_closer_to_the_test() -> None:
-    """VALIDATION.md asks which tank model gets closer to the test's ~10 s: the real-fluid
+    """docs/validation.md asks which tank model gets closer to the test's ~10 s: the real-fluid
     one (13.7 s vs 15.5 s), by more than 1 s."""
     real = _m(PV1, "real")["liquid_depletion_from_t0_s"]
     ideal = _m(PV1, "ideal")["liquid_depletion_from_t0_s"]

@@ -1,5 +1,5 @@
 """The USU upper stage under its hybrid ACS (S. R. Bennett, MSc thesis, Utah State
-University, 2019, chapter 6) against /work/shared/VALIDATION.md: the five cases of
+University, 2019, chapter 6) against docs/validation.md: the five cases of
 ``params/usu_acs_*.yaml`` in the batch engine (3-DOF attitude mode, 450 km, slosh on).
 
 Measured on this machine (batch engine, seed 0); paper, ours, difference, tolerance:
@@ -86,7 +86,7 @@ def test_ordering_and_case1_unstable(summaries: dict) -> None:
                    "last 20 s (module docstring)")
 def test_case4_holds_the_envelope_over_its_last_20_s(summaries: dict) -> None:
     """Section 6.4: "the ACS was successful at achieving the target envelope and was capable
-    of stabilizing about it"; VALIDATION.md: within +/-3 deg for the last 20 s."""
+    of stabilizing about it"; docs/validation.md: within +/-3 deg for the last 20 s."""
     assert summaries["case4"]["final_window_max_error_deg"] <= ENVELOPE_DEG
 
 
