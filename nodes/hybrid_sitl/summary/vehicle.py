@@ -10,7 +10,8 @@ Definitions (heights are the CG's, above the pad unless named ``..._asl``):
   on the way down), located between samples by the parabola through the largest sample
   and its two neighbours (its vertex if it lies between them); the altitude is the
   parabola through the same three altitude samples at that time. A run that ends still
-  climbing has no apogee (None) and its whole record counts as ascent.
+  climbing has no apogee (None) and its whole record counts as ascent; nor has a vehicle
+  that never moved (the 3-DOF attitude mode holds it in place).
 - ``max_speed_m_s`` (odometry), ``max_mach``, ``max_acceleration_m_s2`` (magnitude of the
   CG acceleration): sample maxima over the flight (these peak at burnout, a kink, where a
   parabola would overshoot).
@@ -131,6 +132,8 @@ def summarize(records: Sequence[Record],
     else:
         i = max(range(len(alt)), key=alt.__getitem__)
         if i == len(alt) - 1 and len(alt) > 1:   # still climbing when the run ended
+            out["apogee_m"], out["apogee_time_s"] = None, None
+        elif min(alt) == max(alt):   # never moved (3-DOF attitude: held in place)
             out["apogee_m"], out["apogee_time_s"] = None, None
         else:
             t_top, z_top, _ = _parabola_peak(ts, alt, i)
