@@ -129,12 +129,17 @@ def test_unknown_case_is_bad_input(tmp_path) -> None:
 
 
 def test_registry_scenarios_load_and_validate() -> None:
-    """Every registered scenario parses and passes the full parameter validation."""
+    """Every registered scenario parses and passes the full parameter validation; the static
+    fires run at 5 ms and end on the flight computer's STATIC_FIRE_COMPLETE."""
     from hybrid_sitl.scenario import load
+    static_fires = [c for c in CASES.values() if c.figure == "static_fire"]
+    assert len(static_fires) == 2
     for case in CASES.values():
         sc = load(case.scenario)
-        assert sc.run.step_s == 0.005 and "flight_computer" in sc.nodes
-        assert "STATIC_FIRE_COMPLETE" in sc.clock.end_on_events
+        assert sc.nodes, case.name
+        if case in static_fires:
+            assert sc.run.step_s == 0.005 and "flight_computer" in sc.nodes
+            assert "STATIC_FIRE_COMPLETE" in sc.clock.end_on_events
 
 
 # ------------------------------------------------------------------ slow: coupled runs

@@ -38,7 +38,7 @@ from pathlib import Path
 import pytest
 
 from hybrid_sitl.engine.batch import run_batch
-from hybrid_sitl.params import load_yaml
+from hybrid_sitl.scenario import load_data
 
 REPO = Path(__file__).resolve().parents[2]
 CASES = ("case1", "case2", "case3", "case4", "sub1n")
@@ -52,15 +52,13 @@ pytestmark = pytest.mark.slow
 
 @pytest.fixture(scope="module")
 def summaries() -> dict[str, dict]:
-    """Each case's summary, run once for the module (from the repository root: the scenario's
-    thrust-curve path is relative to it)."""
+    """Each case's summary, run once for the module (``load_data`` resolves the scenario's
+    thrust-curve path against the scenario file, as the CLI does)."""
     out = {}
-    with pytest.MonkeyPatch.context() as mp:
-        mp.chdir(REPO)
-        for case in CASES:
-            name = f"usu_acs_{case}"
-            out[case] = run_batch(load_yaml(REPO / "params" / f"{name}.yaml"),
-                                  scenario_name=name).summary
+    for case in CASES:
+        name = f"usu_acs_{case}"
+        out[case] = run_batch(load_data(REPO / "params" / f"{name}.yaml"),
+                              scenario_name=name).summary
     return out
 
 
