@@ -21,7 +21,7 @@ KERNEL_C := $(KERNEL_DIR)/_kernel6.c
 KERNEL_STAMP := $(KERNEL_DIR)/.kernel6.stamp
 KERNEL_CFLAGS := -O2 -fPIC -shared -std=c11 -Wall -ffp-contract=off -fno-fast-math -fno-builtin-pow
 
-.PHONY: all setup kernel run test test-fast lint bench lock clean
+.PHONY: all setup kernel run test test-fast lint typecheck bench lock clean
 
 all: setup
 setup: $(WS_STAMP) $(KERNEL_STAMP)
@@ -52,14 +52,19 @@ $(KERNEL_STAMP): $(KERNEL_C) $(VENV_STAMP) Makefile
 run: setup
 	./hybrid-sitl run params/phoenix_1a_flight.yaml
 
-test: setup
+# the habits first (ruff, mypy), then the whole suite; test-fast skips the habits
+test: setup lint typecheck
 	$(WITH_WS) python -m pytest $(PYTEST_ARGS)
 
 test-fast: setup
 	$(WITH_WS) python -m pytest -m "not slow" $(PYTEST_ARGS)
 
-lint: setup
+lint: $(VENV_STAMP)
 	$(VENV)/bin/ruff check nodes tests bench examples
+
+# the package (it ships py.typed), with the [tool.mypy] settings of pyproject.toml
+typecheck: $(VENV_STAMP)
+	$(VENV)/bin/mypy --config-file pyproject.toml
 
 bench: setup
 	$(WITH_WS) for b in bench/*.py; do echo "== $$b"; python $$b || exit 1; done

@@ -51,11 +51,12 @@ def write_outputs(design: Design, ev: Evaluator, opt: Optimum, out: Path, *,
         ok = np.isfinite(y)
         if ok.sum() >= 2:
             slopes[name] = float(np.polyfit(values[ok], y[ok], 1)[0])
+    sense = ("target" if design.target is not None
+             else "minimise" if design.minimise else "maximise")
+    constraints = [c.text for c in design.constraints]
     summary = {
         "scenario": str(design.scenario.path), "objective": design.objective,
-        "sense": ("target" if design.target is not None
-                  else "minimise" if design.minimise else "maximise"),
-        "target": design.target, "constraints": [c.text for c in design.constraints],
+        "sense": sense, "target": design.target, "constraints": constraints,
         "variables": {n: list(r) for n, r in design.variables.items()},
         "seed": design.seed, "engine": design.engine,
         "nominal": {"design": opt.nominal_design, "figures": _figures(design, opt.nominal_row)},
@@ -68,8 +69,8 @@ def write_outputs(design: Design, ev: Evaluator, opt: Optimum, out: Path, *,
     written.append(out / "optimise.json")
     goal = f" = {design.target:g}" if design.target is not None else ""
     facts = {"scenario": design.scenario.path,
-             "objective": f"{summary['sense']} {design.objective}{goal}",
-             "constraints": "; ".join(summary["constraints"]) or "none",
+             "objective": f"{sense} {design.objective}{goal}",
+             "constraints": "; ".join(constraints) or "none",
              "method": "constrained nonlinear least squares (scipy least_squares, trf), "
                        "forward-difference Jacobian flown in parallel on Dask",
              "solver": opt.message, "flights": len(ev.rows),

@@ -73,7 +73,7 @@ class Design:
     t_end_s: float | None = None
     end_on: tuple[str, ...] | None = None
 
-    def physical(self, u: Sequence[float]) -> dict[str, float]:
+    def physical(self, u: Sequence[float] | np.ndarray) -> dict[str, float]:
         """The design of unit coordinates ``u``."""
         return {name: lo + float(x) * (hi - lo)
                 for (name, (lo, hi)), x in zip(self.variables.items(), u, strict=True)}
@@ -262,7 +262,8 @@ def sensitivity(design: Design, ev: Evaluator, at: Mapping[str, float],
                 ) -> dict[str, tuple[np.ndarray, list[dict[str, Any]]]]:
     """The objective at ``at`` with each of ``paths`` (dry mass, drag multiplier) scaled by
     ``SENSITIVITY_FACTORS``: {path: (values, rows)}."""
-    points, spans = [], {}
+    points: list[dict[str, float]] = []
+    spans: dict[str, tuple[int, np.ndarray]] = {}
     for name, p in paths.items():
         values = np.array([p.nominal * f for f in SENSITIVITY_FACTORS])
         spans[name] = (len(points), values)

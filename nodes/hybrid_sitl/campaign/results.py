@@ -103,8 +103,10 @@ def numeric(rows: Sequence[Mapping[str, Any]], name: str) -> np.ndarray:
         if row.get("status") != "ok":
             continue
         v = row.get(name)
-        ok = isinstance(v, (int, float)) and not isinstance(v, bool)
-        out.append(float(v) if ok else math.nan)
+        if isinstance(v, (int, float)) and not isinstance(v, bool):
+            out.append(float(v))
+        else:
+            out.append(math.nan)
     return np.asarray(out, dtype=float)
 
 

@@ -216,10 +216,10 @@ class FlightEstimator:
         var_pa2 = float(msg.get("variance", 0.0))
         variance_m2 = est.baro_altitude_variance_m2(self._kalman, pressure_pa, var_pa2)
         if variance_m2 is None:   # no usable altitude (too little air for this sensor) ...
-            if math.isfinite(pressure_pa) and self.pad_altitude_asl_m is not None \
-                    and not self.calibrating:
-                self._apply_baro_ceiling(ns_to_s(int(msg["header"]["stamp"])), var_pa2,
-                                         descending)
+            pad_asl_m = self.pad_altitude_asl_m
+            if math.isfinite(pressure_pa) and pad_asl_m is not None and not self.calibrating:
+                self._apply_baro_ceiling(ns_to_s(int(msg["header"]["stamp"])), pad_asl_m,
+                                         var_pa2, descending)
             return
         ts = ns_to_s(int(msg["header"]["stamp"]))
         alt = est.pressure_altitude_m(pressure_pa)
@@ -235,15 +235,15 @@ class FlightEstimator:
         if under_canopy:
             self.baro_slope.add(ts, alt - self.pad_altitude_asl_m)
 
-    def _apply_baro_ceiling(self, ts: float, pressure_variance_pa2: float,
-                            descending: bool) -> None:
+    def _apply_baro_ceiling(self, ts: float, pad_altitude_asl_m: float,
+                            pressure_variance_pa2: float, descending: bool) -> None:
         """... but a vehicle whose barometer reads below its floor is above the floor's
         altitude (``models.estimator.baro_ceiling``): an estimate below it is pulled up to
         it (a one-sided update), so a long accelerometer-only coast cannot bring the
         estimate down to the main-deployment height while the vehicle is still above the
         barometer's range."""
         ceiling_asl_m, variance_m2 = est.baro_ceiling(self._kalman, pressure_variance_pa2)
-        ceiling_m = ceiling_asl_m - self.pad_altitude_asl_m
+        ceiling_m = ceiling_asl_m - pad_altitude_asl_m
         self._predict_to(ts, descending)
         if self.filter.altitude_m < ceiling_m:
             self.filter.update_altitude(ceiling_m, variance_m2)

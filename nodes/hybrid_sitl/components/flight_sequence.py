@@ -235,7 +235,8 @@ class FlightSequence:
             commands.igniter_fire = False
         if self.track != _IGNITION or self.aborted or t0 is None:
             return
-        if self.t_valve_open_s is None:
+        t_open = self.t_valve_open_s
+        if t_open is None:
             if t >= t0 + ignition.valve_delay_s - 1e-12:
                 self._estimator.finish_calibration()
                 self.t_valve_open_s = t
@@ -243,18 +244,18 @@ class FlightSequence:
                                    f"{ignition.valve_delay_s:g} s after the igniter")
             return
         if (self.t_ignition_s is None and self.t_liftoff_s is None
-                and t >= self.t_valve_open_s + ignition.timeout_s - 1e-12):
+                and t >= t_open + ignition.timeout_s - 1e-12):
             self._abort(f"no ignition: chamber pressure {self.chamber_pa:.0f} Pa did not pass "
                         f"{ignition.chamber_pressure_threshold_pa:.0f} Pa within "
                         f"{ignition.timeout_s:g} s of valve opening")
             return
         if self._static_fire:
-            self._static_fire_end(t)
+            self._static_fire_end(t, t_open)
 
-    def _static_fire_end(self, t: float) -> None:
+    def _static_fire_end(self, t: float, t_valve_open_s: float) -> None:
         mission = self._mission_params
         burn_end = (mission.static_fire_burn_s > 0.0
-                    and t >= self.t_valve_open_s + mission.static_fire_burn_s - 1e-12)
+                    and t >= t_valve_open_s + mission.static_fire_burn_s - 1e-12)
         if burn_end or self._burnout(t, use_accel=False):
             commands = self._commands
             if burn_end:
@@ -275,9 +276,9 @@ class FlightSequence:
         """"pressure" or "accel" once a burnout criterion has held (see the module doc),
         else ""; both detectors see every step."""
         mission = self._mission_params
-        if self.t_ignition_s is None and self.t_liftoff_s is None:
-            return ""
         t0 = self.t_ignition_s if self.t_ignition_s is not None else self.t_liftoff_s
+        if t0 is None:
+            return ""
         if t - t0 < mission.min_burn_s:
             return ""
         low_pc = (math.isfinite(self.chamber_pa) and self._chamber_peak_pa > 0.0
@@ -324,11 +325,13 @@ class FlightSequence:
             return
         recovery = self._recovery_params
         if track == _APOGEE:
+            assert self.t_apogee_s is not None   # set on entering APOGEE
             if t >= self.t_apogee_s + recovery.drogue_delay_s - 1e-12:
                 self._deploy(recovery_stages.DROGUE, t)
                 self.track = Phase.DROGUE
             return
         if track == _DROGUE:
+            assert self.t_drogue_s is not None   # set on the drogue's deployment
             if (kf.altitude_m <= recovery.main_altitude_m and kf.vertical_velocity_m_s < 0.0
                     and t >= self.t_drogue_s + recovery.main_min_delay_s - 1e-12):
                 self._deploy(recovery_stages.MAIN, t)

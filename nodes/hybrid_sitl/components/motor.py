@@ -251,8 +251,8 @@ class Motor(Component):
             assert p.grain is not None
             r0 = 0.5 * p.grain.port_diameter_m
             self._chamber = chamber_model.ChamberState(p.default_ambient_pressure_pa, r0)
-            self._props = None
-            self._last = None
+            self._props: thermochem.ThermoProps | None = None
+            self._last: chamber_model.ChamberOutputs | None = None
             self._at_ambient = True     # unlit and emptied to the ambient pressure
             self._grain_memo = (math.nan, 0.0)   # (port radius, fuel left) last reported
         self._thrust = 0.0
@@ -267,10 +267,10 @@ class Motor(Component):
             self._ambient_pa = float(env[-1]["ambient_pressure_pa"])
         feed = inputs.get(topics.FEED_STATE)
         if feed:
-            out = self._read_outlet(feed[-1])
-            self._upstream, self._valve = out.upstream, out.valve
-            self._valve_pos, self._valve_cmd = out.valve_position, out.valve_command
-            self._n2o_total_kg = out.n2o_total_kg
+            outlet = self._read_outlet(feed[-1])
+            self._upstream, self._valve = outlet.upstream, outlet.valve
+            self._valve_pos, self._valve_cmd = outlet.valve_position, outlet.valve_command
+            self._n2o_total_kg = outlet.n2o_total_kg
         valve_cmds = inputs.get(topics.VALVE_CMD)
         if valve_cmds:
             self._valve_cmd = valve_model.command_position(valve_cmds[-1]["position"],
@@ -432,12 +432,12 @@ class Motor(Component):
             grow = 2.0 if last.error_estimate < 0.25 * tol else 1.0
             self._h = min(grow * h, p.max_substep_s)
         self._chamber, self._last = state, last
-        self._props = self._last.props
-        self._thrust = self._last.nozzle.thrust_n
+        self._props = last.props
+        self._thrust = last.nozzle.thrust_n
         self._impulse += 0.5 * (thrust_before + self._thrust) * h
         if lit:
             self._ox_burned += last.oxidiser_drawn_kg
-            self._fuel_burned += 0.5 * (fuel_before + self._last.fuel_mass_flow_kg_s) * h
+            self._fuel_burned += 0.5 * (fuel_before + last.fuel_mass_flow_kg_s) * h
         return h, last.oxidiser_drawn_kg
 
     def _advance_curve(self, dt: float) -> None:

@@ -117,8 +117,9 @@ def feed_params(p: OxidiserFeedParams) -> fs.FeedParams:
     """The model parameters, with the fill temperature resolved from ``fill_pressure_pa``."""
     tank = p.tank
     if p.fill_pressure_pa > 0.0:
-        model = tank_ideal if p.mode == "ideal" else tank_real
-        tank = replace(tank, temperature_k=model.fill_temperature_k(tank, p.fill_pressure_pa))
+        tank_model = tank_ideal if p.mode == "ideal" else tank_real
+        tank = replace(tank,
+                       temperature_k=tank_model.fill_temperature_k(tank, p.fill_pressure_pa))
     model = fs.FeedParams(mode=p.mode, method=p.method, tank=tank, injector=p.injector,
                           valve=p.valve, flow=p.flow, max_substep_s=p.max_substep_s)
     sz = p.injector_sizing

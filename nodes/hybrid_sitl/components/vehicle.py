@@ -76,6 +76,7 @@ from hybrid_sitl.components.recovery_stages import DEPLOYED_EVENT, DROGUE, MAIN
 from hybrid_sitl.components.vehicle_params import ThrusterLayout, VehicleParams
 from hybrid_sitl.models import ground
 from hybrid_sitl.models import rigid_body as rb
+from hybrid_sitl.models.aero_tables import TabulatedAero
 from hybrid_sitl.models.dynamics import Dynamics, Pose, dynamics_class, make_dynamics
 from hybrid_sitl.models.errors import ModelWarning, ParameterError
 from hybrid_sitl.models.frames import to_body
@@ -129,7 +130,7 @@ class Vehicle(Component):
                                   None if calm or not mode.feels_wind else self._wind,
                                   moments=mode.aero_moments)
         if self.loads.aero is not None and mode.feels_wind:
-            self._warn_if_unstable()
+            self._warn_if_unstable(self.loads.aero)
         site, grav = p.atmosphere.launch_altitude_m, p.gravity
         self.slosh = None if p.slosh is None else SloshLoad(
             p.slosh, lambda z: gravity_m_s2(grav, site + z))
@@ -142,7 +143,7 @@ class Vehicle(Component):
         self._thrust_n = 0.0
         self._acs: tuple[Vec3, Vec3] = ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
         self._thr_key: tuple[object, ...] | None = None
-        self._mass_key: tuple[float, ...] | None = None
+        self._mass_key: tuple[float, ...] = ()   # () until the first _update_mass
         self._feed_seen: dict[str, Any] | None = None
         self._motor_seen: dict[str, Any] | None = None
         self._update_mass(None, None)
@@ -162,10 +163,10 @@ class Vehicle(Component):
         self._held_key: tuple[object, ...] | None = None
         self._hold()
 
-    def _warn_if_unstable(self) -> None:
+    def _warn_if_unstable(self, aero: TabulatedAero) -> None:
         """Unstable vehicles may fly (warn); the static margin uses the dry CG at Mach 0."""
         cg = self.params.mass.dry_cg_from_nose_m
-        _, _, _, cp, margin = self.loads.aero.coefficients(1.0, 0.0, 0.0, 340.0, cg, False)
+        _, _, _, cp, margin = aero.coefficients(1.0, 0.0, 0.0, 340.0, cg, False)
         if margin < 0.0:
             warnings.warn(f"vehicle: static margin {margin:.2f} cal < 0 (CP {cp:.3f} m ahead "
                           f"of the dry CG {cg:.3f} m): the vehicle is aerodynamically "

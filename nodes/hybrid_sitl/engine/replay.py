@@ -119,11 +119,7 @@ def playback_qos(offers: Sequence[Mapping[str, Any]]) -> tuple[QosProfile, bool]
     if not offers:
         return QosProfile(), False
     try:
-        profiles = [QosProfile(str(o.get("reliability", "reliable")),
-                               str(o.get("durability", "volatile")),
-                               str(o.get("history", "keep_last")),
-                               int(o.get("depth", 10)))
-                    for o in offers]
+        profiles = [QosProfile.from_offer(o) for o in offers]
     except (ValueError, TypeError):
         return QosProfile(), True
     first = profiles[0]

@@ -28,14 +28,14 @@ def plot_impulse_bit(path: Path, result: StudyResult) -> Path:
     """Limit-cycle angle against J, both sweeps, linear and log-log (as the thesis), with
     the least-squares line."""
     fig, axes = plt.subplots(1, 2, figsize=(11.0, 4.6), layout="constrained")
-    pts = [p for p in result.points
+    # (sweep, J [N s], limit-cycle angle [deg]) of the points that have both
+    pts = [(p.sweep, p.min_impulse_bit_n_s, p.limit_cycle_angle_deg) for p in result.points
            if p.min_impulse_bit_n_s is not None and p.limit_cycle_angle_deg is not None]
-    j_max = max((p.min_impulse_bit_n_s for p in pts), default=1.0)
+    j_max = max((j for _, j, _ in pts), default=1.0)
     for ax in axes:
         for sweep, (colour, marker, label) in SWEEPS.items():
-            sel = [p for p in pts if p.sweep == sweep]
-            ax.plot([p.min_impulse_bit_n_s for p in sel],
-                    [p.limit_cycle_angle_deg for p in sel], marker, color=colour,
+            sel = [(j, angle) for s, j, angle in pts if s == sweep]
+            ax.plot([j for j, _ in sel], [angle for _, angle in sel], marker, color=colour,
                     label=label, markersize=7, linestyle="none")
         j = np.linspace(0.5, 1.05 * j_max, 100)
         if np.isfinite(result.slope_deg_per_n_s):

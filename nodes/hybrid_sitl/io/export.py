@@ -79,7 +79,7 @@ def _sequence_lengths(lib: TypeLibrary, typ: str, msg: dict[str, Any], out: dict
         if f.container == "sequence" and isinstance(value, list):
             out[name] = max(out.get(name, 0), len(value))
         if f.is_message:
-            items = value if f.container else [value]
+            items = ([] if value is None else value) if f.container else [value]
             for i, item in enumerate(items):
                 if isinstance(item, dict):
                     sub = f"{name}.{i}." if f.container else f"{name}."

@@ -13,6 +13,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
 
@@ -43,7 +44,7 @@ class RunData:
 
     def __init__(self, records: Sequence[Record]) -> None:
         self.by_topic = group_by_topic(records)
-        self._attitude: Attitude | bool | None = None   # False: no odometry
+        self._attitude: Attitude | Literal[False] | None = None   # False: no odometry
         self._msg_cache: dict[str, list[dict]] = {}
 
     def has(self, topic: str) -> bool:
@@ -92,7 +93,7 @@ class RunData:
             self._attitude = self._compute_attitude()
         return self._attitude or None
 
-    def _compute_attitude(self) -> Attitude | bool:
+    def _compute_attitude(self) -> Attitude | Literal[False]:
         if not self._msgs(topics.ODOM):
             return False
         col = self.col

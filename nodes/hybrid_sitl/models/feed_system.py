@@ -257,15 +257,17 @@ def _substep(p: FeedParams, props: PropertyMemo, s: TankState, t_burn: float, h:
             return tank_ideal.derivative(t, x, out, p.tank)
         return tank_real.derivative(t, x, out, p.tank, pr)
 
-    new = rk4_step(rate, t_burn, s, h)
-    if isinstance(s, tank_ideal.IdealTankState) and s.liquid and new.liquid_mol <= 0.0:
+    new = rk4_step(rate, t_burn, s, h)   # of the type of s (both tested, for the checker)
+    if (isinstance(s, tank_ideal.IdealTankState) and isinstance(new, tank_ideal.IdealTankState)
+            and s.liquid and new.liquid_mol <= 0.0):
         frac = s.liquid_mol / (s.liquid_mol - new.liquid_mol) if s.liquid_mol > 0 else 0.0
         part = rk4_step(rate, t_burn, s, frac * h).without_liquid() if frac > 0 else \
             s.without_liquid()
         if frac < 1.0:
             part = rk4_step(rate, t_burn + frac * h, part, (1.0 - frac) * h)
         return part
-    if isinstance(new, RegulatedTankState) and new.liquid_kg < 0.0 and drawn is None:
+    if (isinstance(s, RegulatedTankState) and isinstance(new, RegulatedTankState)
+            and new.liquid_kg < 0.0 and drawn is None):
         # Expel exactly the remaining liquid (the flow stops when the tank runs dry).
         return RegulatedTankState(0.0, s.n2o_out_kg + s.liquid_kg)
     if isinstance(new, tank_real.RealTankState):

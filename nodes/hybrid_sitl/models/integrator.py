@@ -108,6 +108,11 @@ def _kernels(n: int) -> Kernels:
     return env["stage"], env["combine"], env["chained"]
 
 
+def _unbound(t_s: float, y: Any) -> Sequence[float]:
+    """The rate function of an :class:`Rk4` before its first ``bind``."""
+    raise RuntimeError("Rk4: bind() a rate function before rate() or step()")
+
+
 #: a compiled RK4 step ``step(t, y, dt, k1 or None) -> y(t + dt)`` (same scheme, same order)
 CompiledStep = Callable[[float, Any, float, Any], list[float]]
 
@@ -124,7 +129,7 @@ class Rk4:
         self._stage = stage
         self._combine = chain if chained else combine
         self._chained = chained
-        self._f: Callable[[float, Any], Sequence[float]] | None = None
+        self._f: Callable[[float, Any], Sequence[float]] = _unbound
         self._step: CompiledStep | None = None
         self._first: tuple[float, Any, Sequence[float]] | None = None
 

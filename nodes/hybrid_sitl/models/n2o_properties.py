@@ -247,7 +247,8 @@ def disk_cached(name: str, build: Callable[[], dict[str, np.ndarray]]) -> dict[s
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
         tmp = path.with_suffix(f".{os.getpid()}.tmp.npz")
-        np.savez(tmp, **arrays)
+        # allow_pickle: numpy's default, spelt out (else **arrays could be it, to a type checker)
+        np.savez(tmp, allow_pickle=True, **arrays)
         os.replace(tmp, path)
     except OSError:
         pass

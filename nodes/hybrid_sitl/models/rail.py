@@ -69,8 +69,8 @@ def constrained_rate(state: RigidBodyState, force_enu_n: np.ndarray, mass_kg: fl
                      direction_enu: np.ndarray) -> RigidBodyRate:
     """Rates of a vehicle on the rail: motion along ``direction_enu`` only, no rotation."""
     fx, fy, fz = np.asarray(force_enu_n, float).tolist()
-    y = constrained_rates(state.packed.tolist(), fx, fy, fz, mass_kg,
-                          tuple(np.asarray(direction_enu, float).tolist()))
+    y = np.array(constrained_rates(state.packed.tolist(), fx, fy, fz, mass_kg,
+                                   tuple(np.asarray(direction_enu, float).tolist())), float)
     return RigidBodyRate(velocity_enu_m_s=y[0:3], acceleration_enu_m_s2=y[3:6],
                          attitude_rate_wxyz_per_s=_ZERO4,
                          angular_acceleration_flu_rad_s2=_ZERO3)

@@ -27,6 +27,7 @@ moves them with ``advanced(rate, dt)`` and re-normalises the quaternion in ``pro
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -216,7 +217,7 @@ class RigidBodyState:
         return _fast_state(np.array(projected_packed(self.packed.tolist())))
 
     @classmethod
-    def from_packed(cls, y: list[float] | np.ndarray) -> RigidBodyState:
+    def from_packed(cls, y: Sequence[float] | np.ndarray) -> RigidBodyState:
         """The state of 13 packed floats (position, velocity, attitude, rates), trusted to
         be finite (the integrator's own output): no validation."""
         return _fast_state(np.array(y, dtype=float))

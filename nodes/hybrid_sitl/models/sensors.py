@@ -29,6 +29,7 @@ Noise models:
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any, NamedTuple
 
@@ -43,6 +44,9 @@ from hybrid_sitl.models.errors import (
 from hybrid_sitl.models.geodesy import enu_to_geodetic
 from hybrid_sitl.models.sampling import SampleClock
 from hybrid_sitl.timebase import NS_PER_S
+
+# a 3-vector as the samplers take it: a numpy array or a sequence of floats
+_Vector3 = np.ndarray | Sequence[float]
 
 __all__ = [
     "BaroParams",
@@ -173,8 +177,8 @@ class Imu(SampleClock):
         """Current gyro bias, FLU [rad/s]."""
         return np.array(self._gyro_bias)
 
-    def sample(self, t_ns: int, *, specific_force_flu_m_s2: np.ndarray,
-               omega_flu_rad_s: np.ndarray) -> ImuReading | None:
+    def sample(self, t_ns: int, *, specific_force_flu_m_s2: _Vector3,
+               omega_flu_rad_s: _Vector3) -> ImuReading | None:
         """The next due reading, or None if no sample is due by ``t_ns``."""
         stamp = self.take(t_ns)
         if stamp is None:
@@ -199,13 +203,13 @@ class Imu(SampleClock):
                           (_clip(wx + c0 + g_std * n9, g_lim), _clip(wy + c1 + g_std * n10, g_lim),
                            _clip(wz + c2 + g_std * n11, g_lim)))
 
-    def samples(self, t_ns: int, *, specific_force_flu_m_s2: np.ndarray,
-                omega_flu_rad_s: np.ndarray) -> list[ImuReading]:
+    def samples(self, t_ns: int, *, specific_force_flu_m_s2: _Vector3,
+                omega_flu_rad_s: _Vector3) -> list[ImuReading]:
         """Every sample due by ``t_ns``, all from the same truth."""
         out = []
-        while self.due(t_ns):
-            out.append(self.sample(t_ns, specific_force_flu_m_s2=specific_force_flu_m_s2,
-                                   omega_flu_rad_s=omega_flu_rad_s))
+        while (r := self.sample(t_ns, specific_force_flu_m_s2=specific_force_flu_m_s2,
+                                omega_flu_rad_s=omega_flu_rad_s)) is not None:
+            out.append(r)
         return out
 
 
@@ -271,8 +275,8 @@ class Barometer(SampleClock):
     def samples(self, t_ns: int, *, pressure_pa: float) -> list[BaroReading]:
         """Every sample due by ``t_ns``."""
         out = []
-        while self.due(t_ns):
-            out.append(self.sample(t_ns, pressure_pa=pressure_pa))
+        while (r := self.sample(t_ns, pressure_pa=pressure_pa)) is not None:
+            out.append(r)
         return out
 
 
@@ -309,7 +313,7 @@ class Gps(SampleClock):
                               p.vertical_noise_std_m])
         self.position_covariance = diag9(self._std ** 2)   # ENU (NavSatFix order)
 
-    def sample(self, t_ns: int, *, position_enu_m: np.ndarray) -> GpsReading | None:
+    def sample(self, t_ns: int, *, position_enu_m: _Vector3) -> GpsReading | None:
         """The next due fix, or None."""
         stamp = self.take(t_ns)
         if stamp is None:
@@ -320,9 +324,9 @@ class Gps(SampleClock):
                                         p.ellipsoid_height_m)
         return GpsReading(stamp, lat, lon, alt)
 
-    def samples(self, t_ns: int, *, position_enu_m: np.ndarray) -> list[GpsReading]:
+    def samples(self, t_ns: int, *, position_enu_m: _Vector3) -> list[GpsReading]:
         """Every sample due by ``t_ns``."""
         out = []
-        while self.due(t_ns):
-            out.append(self.sample(t_ns, position_enu_m=position_enu_m))
+        while (r := self.sample(t_ns, position_enu_m=position_enu_m)) is not None:
+            out.append(r)
         return out

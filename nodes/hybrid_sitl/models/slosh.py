@@ -51,7 +51,8 @@ import numpy as np
 from scipy.special import jnp_zeros
 
 from hybrid_sitl.models.errors import require, require_positive, require_range
-from hybrid_sitl.models.frames import rotation_entries, to_body, to_world
+from hybrid_sitl.models.frames import Rotation, rotation_entries, to_body, to_world
+from hybrid_sitl.models.loads import HeldInputs
 
 __all__ = ["SloshLoad", "SloshModes", "SloshParams", "discrete_response",
            "harmonic_force_moment", "hydrodynamic_force_moment", "inertia_ratios",
@@ -256,7 +257,7 @@ class SloshLoad:
         self._kc: list[float] = []
         self._kcx: list[float] = []
         self._pose: Sequence[float] | None = None
-        self._r: tuple[float, ...] = ()
+        self._r: Rotation = (1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0)   # set with _pose
 
     def initial(self) -> list[float]:
         """At rest in the tank."""
@@ -274,7 +275,7 @@ class SloshLoad:
             self._cg = cg_from_nose_m
         return self._x
 
-    def _rotation(self, pose: Sequence[float]) -> tuple[float, ...]:
+    def _rotation(self, pose: Sequence[float]) -> Rotation:
         """R(q) of ``pose``, kept for the other call of the same stage (same object)."""
         if pose is not self._pose:
             self._pose = pose
@@ -303,20 +304,20 @@ class SloshLoad:
         return out
 
     def force_moment(self, t_s: float, pose: Sequence[float], x: Sequence[float],
-                     held: object) -> tuple[Vec3, Vec3]:
+                     held: HeldInputs) -> tuple[Vec3, Vec3]:
         """The springs' and dampers' force on the vehicle (ENU) and moment about its CG
         (FLU): per axis F = sum (k_n u_n + c_n v_n), M = sum x_n (k_n u_n + c_n v_n)."""
-        self.positions_m(held.mass.cg_from_nose_m)   # type: ignore[attr-defined]
+        self.positions_m(held.mass.cg_from_nose_m)
         kc, kcx, z = self._kc, self._kcx, x[2 * self.n:]
         fy, mz = sum(map(mul, kc, x)), sum(map(mul, kcx, x))   # map stops after 2 n
         fz, my = sum(map(mul, kc, z)), -sum(map(mul, kcx, z))
         return to_world(self._rotation(pose), 0.0, fy, fz), (0.0, my, mz)
 
     def rates(self, t_s: float, pose: Sequence[float], x: Sequence[float], accel_enu: Vec3,
-              alpha_flu: Vec3, held: object) -> list[float]:
+              alpha_flu: Vec3, held: HeldInputs) -> list[float]:
         """d/dt of the states: eq. 5.10 per mode and axis, driven by the lateral effective
         gravity minus the tank's acceleration at the mass (module docstring)."""
-        pos = self.positions_m(held.mass.cg_from_nose_m)   # type: ignore[attr-defined]
+        pos = self.positions_m(held.mass.cg_from_nose_m)
         g = self._gravity(pose[2]) if self._gravity is not None else 0.0
         ax, ay, az = accel_enu
         if ax or ay or az or g:

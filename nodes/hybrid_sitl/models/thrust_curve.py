@@ -165,9 +165,9 @@ def load(path: Path, propellant_mass_kg: float | None = None) -> ThrustCurve:
             mass = propellant_mass_kg
         times, thrusts = _pairs(lines[1:], path)
         return ThrustCurve(tuple(times), tuple(thrusts), mass, header[0])
-    require(propellant_mass_kg is not None and propellant_mass_kg > 0.0,
-            "thrust_curve.propellant_mass_kg", propellant_mass_kg,
-            "must be > 0 for a CSV curve (it carries no mass)")
+    if propellant_mass_kg is None or not propellant_mass_kg > 0.0:
+        raise ParameterError("thrust_curve.propellant_mass_kg", propellant_mass_kg,
+                             "must be > 0 for a CSV curve (it carries no mass)")
     times, thrusts = _pairs(lines, path)
     return ThrustCurve(tuple(times), tuple(thrusts), float(propellant_mass_kg),
                        Path(path).stem)

@@ -42,6 +42,7 @@ from __future__ import annotations
 
 import time
 from collections import Counter, defaultdict
+from functools import partial
 from typing import Any
 
 from rclpy.executors import Executor
@@ -116,7 +117,7 @@ class BagPlayer(Node):
                 except KeyError as exc:
                     raise ParameterError("collect_topics", t, str(exc)) from None
             self.collect = [self.create_subscription(
-                self._class(t, typ), t, (lambda m, t=t: self._on_output(t, m)),
+                self._class(t, typ), t, partial(self._on_output, t),
                 qos.for_topic(t), raw=True) for t, typ in types.items()]
             try:
                 self.writer = BagWriter(p.collect_bag, topics=types)

@@ -51,7 +51,8 @@ def _plan(cls: Any) -> list[tuple[str, str, Any]]:
 
 
 def _set(obj: Any, data: dict[str, Any]) -> Any:
-    for name, kind, sub in _plan(type(obj)):
+    cls: type = type(obj)   # (type[Any] is not Hashable to the type checker; a type is)
+    for name, kind, sub in _plan(cls):
         value = data[name]
         if kind == "time":
             t = getattr(obj, name)
@@ -72,7 +73,8 @@ def to_ros(typename: str, msg: dict[str, Any]) -> Any:
 
 def _get(obj: Any) -> dict[str, Any]:
     out: dict[str, Any] = {}
-    for name, kind, _sub in _plan(type(obj)):
+    cls: type = type(obj)
+    for name, kind, _sub in _plan(cls):
         value = getattr(obj, name)
         if kind == "time":
             out[name] = stamp_to_ns(value.sec, value.nanosec)

@@ -83,8 +83,7 @@ def _parabola_peak(ts: Sequence[float], ys: Sequence[float], i: int
     return tv, _lagrange((t0, t1, t2), (y0, y1, y2), tv), (t0, t1, t2)
 
 
-def _lagrange(ts: tuple[float, float, float], ys: tuple[float, float, float], t: float
-              ) -> float:
+def _lagrange(ts: Sequence[float], ys: Sequence[float], t: float) -> float:
     t0, t1, t2 = ts
     y0, y1, y2 = ys
     return (y0 * (t - t1) * (t - t2) / ((t0 - t1) * (t0 - t2))

@@ -20,7 +20,7 @@ import time
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Literal
+from typing import Any, Literal, cast
 
 import yaml
 
@@ -76,6 +76,16 @@ class QosProfile:
                 "must be 'keep_last' or 'keep_all'")
         require(isinstance(self.depth, int) and self.depth >= 0, "depth", self.depth,
                 "must be an integer >= 0")
+
+    @classmethod
+    def from_offer(cls, offer: Mapping[str, Any]) -> QosProfile:
+        """The profile of one recorded offer (a rosbag2 v9 mapping; a missing entry is the
+        default); ``ParameterError`` (a ``ValueError``) on a value outside the allowed ones."""
+        # the casts only tell the type checker what __post_init__ checks at run time
+        return cls(cast(Any, str(offer.get("reliability", "reliable"))),
+                   cast(Any, str(offer.get("durability", "volatile"))),
+                   cast(Any, str(offer.get("history", "keep_last"))),
+                   int(offer.get("depth", 10)))
 
     def to_dict(self) -> dict[str, Any]:
         """The rosbag2 v9 mapping of this profile."""

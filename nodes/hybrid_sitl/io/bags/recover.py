@@ -22,6 +22,7 @@ import io
 import sqlite3
 import struct
 from collections import Counter
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -85,8 +86,9 @@ def _scan_mcap(data: bytes) -> _Scan:
     if not data.startswith(_MAGIC):
         raise BagError("not an MCAP file (bad magic)")
     pos = scan.good_end = len(_MAGIC)
-    readers = {Opcode.SCHEMA: Schema.read, Opcode.CHANNEL: Channel.read,
-               Opcode.METADATA: Metadata.read}
+    # keyed by the record's opcode byte (Opcode is an IntEnum: its members hash as ints)
+    readers: dict[int, Callable[[ReadDataStream], Any]] = {
+        Opcode.SCHEMA: Schema.read, Opcode.CHANNEL: Channel.read, Opcode.METADATA: Metadata.read}
     while pos + 9 <= len(data):
         opcode = data[pos]
         (length,) = struct.unpack_from("<Q", data, pos + 1)

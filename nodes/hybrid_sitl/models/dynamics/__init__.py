@@ -12,6 +12,8 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import Any
 
+import numpy as np
+
 from hybrid_sitl.models.dynamics.attitude import Attitude, AttitudeOnly
 from hybrid_sitl.models.dynamics.base import Dynamics, InternalLoad, Pose
 from hybrid_sitl.models.dynamics.one_dof import Vertical, Vertical1
@@ -37,7 +39,7 @@ def dynamics_class(mode: str) -> type[Dynamics[Any]]:
 
 def make_dynamics(mode: str, loads: VehicleLoads, rail: RailParams,
                   omega0_flu_rad_s: Sequence[float], internal: Sequence[InternalLoad] = (),
-                  attitude_wxyz: Sequence[float] | None = None,
+                  attitude_wxyz: Sequence[float] | np.ndarray | None = None,
                   position_enu_m: Sequence[float] = (0.0, 0.0, 0.0)) -> Dynamics[Any]:
     """The dynamics of ``mode``, starting at the rail's attitude (1-DOF: vertical) at rest
     on the pad (3-DOF attitude: turning at ``omega0``, from ``attitude_wxyz`` when given,

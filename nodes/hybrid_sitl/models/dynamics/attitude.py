@@ -21,6 +21,8 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from typing import ClassVar, NamedTuple
 
+import numpy as np
+
 from hybrid_sitl.models.dynamics.base import Dynamics, InternalLoad, Pose, Vec3
 from hybrid_sitl.models.integrator import Rk4
 from hybrid_sitl.models.loads import HeldInputs, VehicleLoads
@@ -52,13 +54,14 @@ class AttitudeOnly(Dynamics[Attitude]):
 
     translates: ClassVar[bool] = False
 
-    def __init__(self, loads: VehicleLoads, attitude_wxyz: Sequence[float],
+    def __init__(self, loads: VehicleLoads, attitude_wxyz: Sequence[float] | np.ndarray,
                  omega_flu_rad_s: Sequence[float], internal: Sequence[InternalLoad] = (),
                  position_enu_m: Sequence[float] = (0.0, 0.0, 0.0)) -> None:
         super().__init__(loads)
         self.state = Attitude(*(float(x) for x in attitude_wxyz),
                               *(float(x) for x in omega_flu_rad_s))
-        self.position_enu_m = tuple(float(x) for x in position_enu_m)
+        east_m, north_m, up_m = position_enu_m
+        self.position_enu_m: Vec3 = (float(east_m), float(north_m), float(up_m))
         self.internal = tuple(internal)
         self.internal_state: list[float] = [x for load in self.internal for x in load.initial()]
         self._rk4 = Rk4(7 + len(self.internal_state), chained=True)

@@ -25,6 +25,8 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from typing import ClassVar
 
+import numpy as np
+
 from hybrid_sitl.models import rail
 from hybrid_sitl.models.dynamics import compiled
 from hybrid_sitl.models.dynamics.base import Dynamics, InternalLoad, Pose, Vec3
@@ -41,7 +43,8 @@ class RigidBody6(Dynamics[Pose]):
     feels_wind: ClassVar[bool] = True
 
     def __init__(self, loads: VehicleLoads, rail_params: rail.RailParams,
-                 attitude_wxyz: Sequence[float], internal: Sequence[InternalLoad] = ()) -> None:
+                 attitude_wxyz: Sequence[float] | np.ndarray,
+                 internal: Sequence[InternalLoad] = ()) -> None:
         super().__init__(loads)
         self.rail_dir = rail.rail_direction_enu(rail_params)
         self._rail_dir = tuple(self.rail_dir.tolist())
