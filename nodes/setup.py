@@ -4,7 +4,7 @@ from setuptools import find_packages, setup
 
 PACKAGE = "hybrid_sitl"
 NODES = ("sim_clock", "oxidiser_feed", "motor", "vehicle", "acs_controller", "flight_computer",
-         "bag_recorder", "component_node", "bag_player", "container")
+         "bag_recorder", "component_node", "bag_player", "container", "mavlink_bridge")
 
 setup(
     name=PACKAGE,

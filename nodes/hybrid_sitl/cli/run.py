@@ -40,6 +40,7 @@ def register(sub: Any) -> None:
                         "recorder), instead of the one container process (graph engine)")
     r.add_argument("--strict-lockstep", action="store_true",
                    help="a late message from a participant halts the run (exit 3)")
+    _register_mavlink(r)
     r.add_argument("--no-report", action="store_true", help="skip the plot")
     r.add_argument("--quiet", action="store_true", help="no node log lines")
     r.set_defaults(func=cmd_run)
@@ -71,6 +72,7 @@ def cmd_run(args: argparse.Namespace) -> int:
         if name not in (*scen.nodes, ALL, RECORDER):
             raise ScenarioError(f"--isolate {name}: the run has no such node (it runs: "
                                 f"{', '.join((*scen.nodes, RECORDER))}, or 'all')")
+    mavlink = _mavlink_options(args, scen)
     if args.record is not None and args.record.exists():
         raise ScenarioError(f"--record {args.record}: already exists; choose a new path")
     tmp_dir = None
@@ -85,7 +87,7 @@ def cmd_run(args: argparse.Namespace) -> int:
             summary = _run_batch(scen, args, bag)
             code = 0
         else:
-            summary, code = _run_graph(scen, args, bag)
+            summary, code = _run_graph(scen, args, bag, mavlink)
         if summary is not None:
             if not args.no_record:
                 summary["bag"] = str(bag)
@@ -122,7 +124,8 @@ def _run_batch(scen: Any, args: argparse.Namespace, bag: Path) -> dict[str, Any]
     return result.summary
 
 
-def _run_graph(scen: Any, args: argparse.Namespace, bag: Path) -> tuple[dict | None, int]:
+def _run_graph(scen: Any, args: argparse.Namespace, bag: Path,
+               mavlink: Any = None) -> tuple[dict | None, int]:
     from hybrid_sitl.engine.graph_plan import RECORDER, isolated_set
     from hybrid_sitl.engine.launcher import GraphRun, Launcher
     from hybrid_sitl.io.bags import read_bag
@@ -141,6 +144,7 @@ def _run_graph(scen: Any, args: argparse.Namespace, bag: Path) -> tuple[dict | N
                    isolate=isolate, strict_lockstep=args.strict_lockstep, record=record,
                    summary_path=summary_file, scenario_name=scen.name,
                    report_dir=None if args.no_report or args.no_record else bag / "report",
+                   mavlink=mavlink(bag) if mavlink else None,
                    custom_data=run_custom_data(scen.path, "graph", scen.run.seed,
                                                ["hybrid-sitl", *sys.argv[1:]]))
     # --quiet hides the nodes' INFO lines, never their warnings and errors.
@@ -164,6 +168,45 @@ def _run_graph(scen: Any, args: argparse.Namespace, bag: Path) -> tuple[dict | N
                          end_reason=outcome.reason, late_messages=outcome.late_messages), 0
     finally:
         shutil.rmtree(summary_file.parent, ignore_errors=True)
+
+
+def _register_mavlink(r: Any) -> None:
+    """``--mavlink [URL]`` and its signing options (``nodes/mavlink_bridge.py``)."""
+    from hybrid_sitl.io.mavlink_link import DEFAULT_URL, URL_FORMS
+
+    r.add_argument("--mavlink", nargs="?", const=DEFAULT_URL, metavar="URL",
+                   help=f"serve the run to a ground station over MAVLink 2 (default URL "
+                        f"{DEFAULT_URL}; {', '.join(URL_FORMS)}); a .tlog per connection "
+                        "next to the bag (graph engine)")
+    key = r.add_mutually_exclusive_group()
+    key.add_argument("--mavlink-key", type=Path, metavar="FILE",
+                     help="sign MAVLink with this 32-byte key; unsigned commands are dropped")
+    key.add_argument("--mavlink-passphrase", metavar="TEXT",
+                     help="sign MAVLink with sha256(TEXT), as MAVProxy's 'signing key TEXT'")
+
+
+def _mavlink_options(args: argparse.Namespace, scen: Any) -> Any:
+    """The bridge's options, checked now (bad URL, port in use, bad key: exit 2); a
+    function of the bag path, or None without ``--mavlink``."""
+    if args.mavlink is None:
+        if args.mavlink_key is not None or args.mavlink_passphrase is not None:
+            raise ScenarioError("--mavlink-key/--mavlink-passphrase: need --mavlink")
+        return None
+    if args.engine == "batch":
+        raise ScenarioError("--mavlink: the batch engine has no ROS graph to serve; "
+                            "use --engine graph")
+    from hybrid_sitl.engine.launcher import MavlinkOptions
+    from hybrid_sitl.io.mavlink_launch import check_options
+    from hybrid_sitl.io.mavlink_link import LinkError
+    from hybrid_sitl.io.mavlink_signing import SigningError
+
+    try:
+        key = check_options(args.mavlink, args.mavlink_key, args.mavlink_passphrase)
+    except (LinkError, SigningError) as exc:
+        raise ScenarioError(str(exc)) from None
+    # With --no-record the bag is temporary: the .tlog goes where the bag would have gone.
+    fixed = None if not args.no_record else default_bag(args.scenario)
+    return lambda bag: MavlinkOptions(args.mavlink, fixed or bag, key)
 
 
 def _report(bag: Path, summary: dict[str, Any]) -> Path:

@@ -57,6 +57,16 @@ class GraphRun:
     scenario_name: str = ""
     custom_data: dict[str, str] = field(default_factory=dict)   # into the bag's metadata
     extra_args: dict[str, list[str]] = field(default_factory=dict)
+    mavlink: MavlinkOptions | None = None   # a MAVLink bridge next to the graph (--mavlink)
+
+
+@dataclass(frozen=True)
+class MavlinkOptions:
+    """The MAVLink bridge of a run (``hybrid-sitl run --mavlink``), already checked."""
+
+    url: str
+    tlog: Path                  # base of the .tlog files (the bag path)
+    key: bytes | None = None    # signing key (file or passphrase, resolved)
 
 
 @dataclass
@@ -262,6 +272,8 @@ class Launcher:
         graph = plan(run.scenario, run.nodes, isolate=run.isolate)
         tmp = Path(tempfile.mkdtemp(prefix="hybrid_sitl_run_"))
         graph_file = tmp / "graph.json"
+        if run.mavlink is not None:
+            self._start_bridge(run.mavlink, graph, tmp)
         graph_file.write_text(json.dumps(graph, indent=1))
         overrides = tmp / "overrides.yaml"
         overrides.write_text(yaml.safe_dump(self.overrides(graph_file), sort_keys=False))
@@ -295,6 +307,16 @@ class Launcher:
                     return GraphOutcome(failed,
                                         f"node {name} exited with code {code}",
                                         wall_time_s=time.monotonic() - wall0)
+
+    def _start_bridge(self, options: MavlinkOptions, graph: dict, tmp: Path) -> None:
+        """The MAVLink bridge as one more process (``io/mavlink_launch.py``); the container
+        waits for its readers before tick 0."""
+        from hybrid_sitl.io import mavlink_launch
+
+        mavlink_launch.add_bridge_readers(graph)
+        key_file = mavlink_launch.write_key(options.key, tmp) if options.key else ""
+        self.start(mavlink_launch.NODE, mavlink_launch.bridge_command(
+            options.url, tlog=options.tlog, scenario=self.run.scenario, key_file=key_file))
 
     def _outcome(self, code: int, wall0: float) -> GraphOutcome:
         head, _, reason = self.end_line.partition(" reason=")

@@ -9,9 +9,9 @@ MAV_CMD_SET_MESSAGE_INTERVAL, within ``MIN_PERIOD_S``..``MAX_PERIOD_S``), so a r
 than real time decimates the telemetry instead of flooding the link. Events go out as
 STATUSTEXT at once, every one.
 
-Incoming frames: each connection has its own parser (pymavlink, robust mode); on UDP each
-datagram is parsed afresh, so a malformed datagram cannot swallow the next. A frame that
-does not parse (bad start, length or CRC) is counted as malformed and skipped. With a
+Incoming frames: each connection has its own framer (``io/mavlink_framing.py``); on UDP
+each datagram is framed afresh, so a malformed datagram cannot swallow the next. What does
+not decode (bad start, length or CRC) is counted as malformed and skipped. With a
 signing key every incoming frame must be signed with it and carry a timestamp newer than
 its stream's last (``io/mavlink_signing.py``); the others are dropped and counted by
 reason. Telemetry flows regardless. Counts are in :attr:`Session.counts` and in SYS_STATUS.
@@ -29,9 +29,10 @@ from pymavlink.dialects.v20 import common as mav
 
 from hybrid_sitl.io import mavlink_commands as cmds
 from hybrid_sitl.io import mavlink_params as params
+from hybrid_sitl.io.mavlink_framing import Framer
 from hybrid_sitl.io.mavlink_link import Link
 from hybrid_sitl.io.mavlink_signing import Verdict, Verifier, setup_outgoing
-from hybrid_sitl.io.mavlink_telemetry import Telemetry, note, statustext
+from hybrid_sitl.io.mavlink_telemetry import Telemetry, chunks, statustext
 from hybrid_sitl.io.mavlink_tlog import TlogWriter, tlog_path
 
 RATES_HZ = {"HEARTBEAT": 1.0, "SYS_STATUS": 1.0, "EXTENDED_SYS_STATE": 1.0,
@@ -84,7 +85,7 @@ class Session:
         self.verifier = Verifier(config.signing_key) if config.signing_key else None
         if config.signing_key:
             setup_outgoing(self.out, config.signing_key)
-        self.parsers: dict[int, Any] = {}
+        self.framers: dict[int, Framer] = {}
         self.tlogs: dict[int, TlogWriter] = {}
         self.periods = {name: 1.0 / hz for name, hz in RATES_HZ.items()}
         self.next_due = dict.fromkeys(RATES_HZ, 0.0)
@@ -111,6 +112,12 @@ class Session:
         """A flight event: STATUSTEXT now."""
         self._chunk_id += 1
         for m in statustext(msg, topic, self._chunk_id):
+            self.send(m)
+
+    def note(self, text: str, severity: int = mav.MAV_SEVERITY_INFO) -> None:
+        """A STATUSTEXT of the bridge's own."""
+        self._chunk_id += 1
+        for m in chunks(text, severity, self._chunk_id):
             self.send(m)
 
     # -- output ----------------------------------------------------------------------------
@@ -171,7 +178,7 @@ class Session:
             tlog = self.tlogs.pop(cid, None)
             if tlog is not None:
                 tlog.close()
-            self.parsers.pop(cid, None)
+            self.framers.pop(cid, None)
 
     def tlog_files(self) -> list[Path]:
         """The .tlog files written so far."""
@@ -184,33 +191,21 @@ class Session:
         self.link.close()
 
     # -- input -----------------------------------------------------------------------------
-    def _parser(self, cid: int) -> Any:
-        parser = self.parsers.get(cid)
-        if parser is None or self.link.datagrams:
-            parser = mav.MAVLink(None, 0, 0)
-            parser.robust_parsing = True
-            self.parsers[cid] = parser
-        return parser
-
     def _receive(self, cid: int, data: bytes) -> None:
         self._connections()   # a new peer's tlog first
-        parser = self._parser(cid)
-        try:
-            msgs = parser.parse_buffer(data) or []
-        except Exception:  # noqa: BLE001 - whatever the bytes, the parser must not stop us
-            self.parsers.pop(cid, None)
-            self._count("malformed")
-            return
-        for msg in msgs:
+        framer = self.framers.get(cid)
+        if framer is None:
+            framer = self.framers[cid] = Framer(stream=not self.link.datagrams)
+        frames, bad = framer.feed(data)
+        for _ in range(bad):
             self.counts["received"] += 1
             self.telemetry.received += 1
-            kind = msg.get_type()
-            if kind == "BAD_DATA":
-                self._count("malformed")
+            self._count("malformed")
+        for msg, frame in frames:
+            self.counts["received"] += 1
+            self.telemetry.received += 1
+            if msg.get_srcSystem() == self.config.system_id:
                 continue
-            if kind == "UNKNOWN" or msg.get_srcSystem() == self.config.system_id:
-                continue
-            frame = bytes(msg.get_msgbuf())
             if self.verifier is not None:
                 verdict = self.verifier.check(frame)
                 if verdict is not Verdict.OK:
@@ -283,7 +278,7 @@ class Session:
             self.send(cmds.ack(command, cmds.result_for(success), *requester))
             if message:
                 severity = mav.MAV_SEVERITY_INFO if success else mav.MAV_SEVERITY_WARNING
-                self.send(note(f"{service.rsplit('/', 1)[-1]}: {message}", severity))
+                self.note(f"{service.rsplit('/', 1)[-1]}: {message}", severity)
 
         self.host.call_trigger(service, done)
 
@@ -334,8 +329,7 @@ class Session:
                 self.values = merged
             waiting, self.after_read = self.after_read, []
             if self.values is None:
-                self.send(note("flight computer parameters unavailable",
-                               mav.MAV_SEVERITY_WARNING))
+                self.note("flight computer parameters unavailable", mav.MAV_SEVERITY_WARNING)
                 return
             for fn in waiting:
                 fn()
@@ -364,13 +358,13 @@ class Session:
             why = "read at start-up: set it in the scenario"
         if why is not None:
             self._send_param(index)   # the value in force
-            self.send(note(f"{p.mavlink_id} {why}", mav.MAV_SEVERITY_WARNING))
+            self.note(f"{p.mavlink_id}: {why}", mav.MAV_SEVERITY_WARNING)
             return
 
         def applied(ok: bool, reason: str) -> None:
             if not ok:
                 self._send_param(index)
-                self.send(note(f"{p.mavlink_id} refused: {reason}", mav.MAV_SEVERITY_WARNING))
+                self.note(f"{p.mavlink_id} refused: {reason}", mav.MAV_SEVERITY_WARNING)
                 return
             self._read_params(lambda: self._send_param(index))
 

@@ -78,10 +78,6 @@ def _quat(d: dict[str, Any]) -> tuple[float, float, float, float]:
     return d["w"], d["x"], d["y"], d["z"]
 
 
-def _text(s: str, n: int) -> bytes:
-    return s.encode("ascii", "replace")[:n]
-
-
 class Telemetry:
     """The latest message of each topic and the builders; see the module docstring."""
 
@@ -336,24 +332,24 @@ class Telemetry:
             [1.0, 0.0, 0.0, 0.0], 0.0, 0.0, 0.0, self.usec)
 
 
+def chunks(text: str, severity: int, chunk_id: int) -> list[Any]:
+    """STATUSTEXT messages for ``text``: one if it fits in 50 characters, else 50-character
+    chunks sharing ``chunk_id`` (the last one ends in a NUL, as the protocol wants)."""
+    raw = text.encode("ascii", "replace")
+    if len(raw) <= STATUSTEXT_LEN:
+        return [mav.MAVLink_statustext_message(severity, raw, 0, 0)]
+    parts = [raw[i:i + STATUSTEXT_LEN] for i in range(0, len(raw), STATUSTEXT_LEN)]
+    if len(parts[-1]) == STATUSTEXT_LEN:
+        parts.append(b"")
+    return [mav.MAVLink_statustext_message(severity, c, chunk_id & 0xFFFF or 1, i)
+            for i, c in enumerate(parts)]
+
+
 def statustext(event: dict[str, Any], source: str, chunk_id: int) -> list[Any]:
-    """STATUSTEXT messages for one flight event: ``T+12.34 APOGEE: detail`` (``sim`` events
-    prefixed), split into 50-character chunks sharing ``chunk_id`` when longer."""
+    """STATUSTEXT for one flight event: ``T+12.34 APOGEE: detail`` (``sim`` events
+    prefixed), chunked when longer than 50 characters."""
     t_s = event["header"]["stamp"] / 1e9
     name = event["name"]
     prefix = "sim " if source == topics.SIM_EVENTS else ""
     text = f"T+{t_s:.2f} {prefix}{name}" + (f": {event['detail']}" if event["detail"] else "")
-    severity = SEVERITY.get(name, mav.MAV_SEVERITY_INFO)
-    raw = text.encode("ascii", "replace")
-    if len(raw) <= STATUSTEXT_LEN:
-        return [mav.MAVLink_statustext_message(severity, raw, 0, 0)]
-    chunks = [raw[i:i + STATUSTEXT_LEN] for i in range(0, len(raw), STATUSTEXT_LEN)]
-    if len(chunks[-1]) == STATUSTEXT_LEN:   # the last chunk must end in a NUL
-        chunks.append(b"")
-    return [mav.MAVLink_statustext_message(severity, c, chunk_id & 0xFFFF or 1, i)
-            for i, c in enumerate(chunks)]
-
-
-def note(text: str, severity: int = mav.MAV_SEVERITY_INFO) -> Any:
-    """A STATUSTEXT of the bridge's own (first 50 characters)."""
-    return mav.MAVLink_statustext_message(severity, _text(text, STATUSTEXT_LEN), 0, 0)
+    return chunks(text, SEVERITY.get(name, mav.MAV_SEVERITY_INFO), chunk_id)

@@ -115,7 +115,7 @@ class MavlinkBridge(Node):
         self.fc, self.vehicle = p["flight_computer"].rstrip("/"), p["vehicle"].rstrip("/")
         self.next_site = 0.0
         self.pending: list[tuple[Any, float, Callable[[Any], None]]] = []  # future, deadline
-        self.clients: dict[tuple[str, str], Any] = {}
+        self.callers: dict[tuple[str, str], Any] = {}
         # Readers on a node no executor spins: taken when the loop wants them, never one
         # callback per message (a fast run publishes thousands of messages a second).
         self.readers = rclpy.create_node(f"{launch.NODE}_readers", context=self.context,
@@ -170,9 +170,9 @@ class MavlinkBridge(Node):
     # -- Host (io/mavlink_session.py) -------------------------------------------------------
     def _client(self, kind: Any, name: str) -> Any:
         key = (kind.__name__, name)
-        if key not in self.clients:
-            self.clients[key] = self.create_client(kind, name)
-        return self.clients[key]
+        if key not in self.callers:
+            self.callers[key] = self.create_client(kind, name)
+        return self.callers[key]
 
     def _call(self, kind: Any, name: str, request: Any, done: Callable[[Any], None]) -> None:
         client = self._client(kind, name)
