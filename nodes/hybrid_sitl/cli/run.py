@@ -56,6 +56,7 @@ def cmd_run(args: argparse.Namespace) -> int:
         raise ScenarioError(f"--t-end {args.t_end}: must be in (0, 1e6] s")
     if args.seed is not None and args.seed < 0:
         raise ScenarioError(f"--seed {args.seed}: must be a non-negative integer")
+    mavlink = _mavlink_options(args)   # before the scenario: nothing is loaded on bad input
     scen = scenario_mod.load(args.scenario, seed=args.seed, t_end_s=args.t_end,
                              without=tuple(args.without))
     if args.manual and args.engine == "batch":
@@ -72,7 +73,6 @@ def cmd_run(args: argparse.Namespace) -> int:
         if name not in (*scen.nodes, ALL, RECORDER):
             raise ScenarioError(f"--isolate {name}: the run has no such node (it runs: "
                                 f"{', '.join((*scen.nodes, RECORDER))}, or 'all')")
-    mavlink = _mavlink_options(args, scen)
     if args.record is not None and args.record.exists():
         raise ScenarioError(f"--record {args.record}: already exists; choose a new path")
     tmp_dir = None
@@ -185,7 +185,7 @@ def _register_mavlink(r: Any) -> None:
                      help="sign MAVLink with sha256(TEXT), as MAVProxy's 'signing key TEXT'")
 
 
-def _mavlink_options(args: argparse.Namespace, scen: Any) -> Any:
+def _mavlink_options(args: argparse.Namespace) -> Any:
     """The bridge's options, checked now (bad URL, port in use, bad key: exit 2); a
     function of the bag path, or None without ``--mavlink``."""
     if args.mavlink is None:

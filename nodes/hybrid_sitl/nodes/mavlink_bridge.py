@@ -20,8 +20,9 @@ Subscribes (topic registry ``hybrid_sitl.topics``):
 - ``/fc/events``, ``/sim/events`` hybrid_msgs/FlightEvent: one STATUSTEXT each.
 Publishes: nothing on ROS; MAVLink on the link ``url`` (see ``io/mavlink_telemetry.py``).
 Calls: ``/fc/arm``, ``/fc/disarm``, ``/fc/launch``, ``/fc/abort`` (std_srvs/Trigger) for
-COMMAND_LONG/INT, and ``FC/get_parameters``, ``FC/set_parameters`` (rcl_interfaces) for the
-parameter protocol, all asynchronously: the loop never blocks on them.
+COMMAND_LONG/INT, and ``FC/list_parameters``, ``FC/get_parameters``,
+``FC/set_parameters`` (rcl_interfaces) for the parameter protocol, all asynchronously: the
+loop never blocks on them.
 
 Parameters:
 - ``url`` [string]: ``udpout:127.0.0.1:14550`` (default), ``udpin:[HOST:]PORT``,
@@ -40,8 +41,11 @@ Parameters:
 - ``live_parameters`` [bool]: forward PARAM_SET to SetParameters (false, the default: our
   flight computer reads its parameters at start-up, so a set is answered with the value in
   force).
-- ``service_timeout_s`` [s, wall]: longest wait for a service answer (5).
-Exit 2 with one line on a bad URL, a port in use or a bad signing key.
+- ``service_timeout_s`` [s, wall]: longest wait for a service (discovery included) and its
+  answer (10).
+Exit 2 with one line on a bad URL, a port in use or a bad signing key. A second bridge
+next to one already running needs a name of its own (``--ros-args -r __node:=NAME``): two
+nodes of one name lose their service replies.
 """
 
 from __future__ import annotations
@@ -57,6 +61,7 @@ from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from hybrid_sitl import topics
 from hybrid_sitl.io import mavlink_launch as launch
+from hybrid_sitl.io.mavlink_commands import SERVICES
 from hybrid_sitl.io.mavlink_frames import Site
 from hybrid_sitl.io.mavlink_link import LinkError, open_link, parse_url
 from hybrid_sitl.io.mavlink_session import Session, SessionConfig
@@ -70,6 +75,7 @@ from hybrid_sitl.nodes.runtime import raise_if_stopped, run
 DATA_PERIOD_S = 0.02       # how often the latest data is taken from the readers (wall)
 LOOP_WAIT_S = 0.005        # longest wait for MAVLink input per loop
 SITE_RETRY_S = 2.0
+RETRY_S = 1.0              # an idempotent service request without an answer is sent again
 LATEST = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
                     reliability=ReliabilityPolicy.BEST_EFFORT)
 PARAMETERS = (("url", "udpout:127.0.0.1:14550"), ("system_id", 1), ("component_id", 1),
@@ -77,7 +83,7 @@ PARAMETERS = (("url", "udpout:127.0.0.1:14550"), ("system_id", 1), ("component_i
               ("pad_latitude_deg", math.nan), ("pad_longitude_deg", math.nan),
               ("pad_ellipsoid_height_m", math.nan), ("pad_altitude_msl_m", math.nan),
               ("flight_computer", "/flight_computer"), ("vehicle", "/vehicle"),
-              ("live_parameters", False), ("service_timeout_s", 5.0))
+              ("live_parameters", False), ("service_timeout_s", 10.0))
 SITE_PARAMS = {"pad_latitude_deg": "gps.latitude_deg", "pad_longitude_deg": "gps.longitude_deg",
                "pad_ellipsoid_height_m": "gps.ellipsoid_height_m",
                "pad_altitude_msl_m": "atmosphere.launch_altitude_m"}
@@ -114,16 +120,21 @@ class MavlinkBridge(Node):
         self.session.telemetry.site = site
         self.fc, self.vehicle = p["flight_computer"].rstrip("/"), p["vehicle"].rstrip("/")
         self.next_site = 0.0
-        self.pending: list[tuple[Any, float, Callable[[Any], None]]] = []  # future, deadline
+        # calls in flight: [client, request, future (None: waiting for the server), deadline,
+        # done, retry, sent at]
+        self.pending: list[list[Any]] = []
         self.callers: dict[tuple[str, str], Any] = {}
         # Readers on a node no executor spins: taken when the loop wants them, never one
         # callback per message (a fast run publishes thousands of messages a second).
-        self.readers = rclpy.create_node(f"{launch.NODE}_readers", context=self.context,
-                                         start_parameter_services=False)
+        # (not renamed by a process-wide ``__node:=`` remapping)
+        self.readers = rclpy.create_node(f"{self.get_name()}_readers", context=self.context,
+                                         start_parameter_services=False,
+                                         use_global_arguments=False)
         self.clock_sub = self._reader(topics.CLOCK_TOPIC, LATEST)
         self.latest_subs = {t: self._reader(t, LATEST) for t in launch.LATEST_TOPICS}
         self.event_subs = {t: self._reader(t, qos.DATA) for t in launch.EVENT_TOPICS}
         self.next_data = 0.0
+        self._discover()
         signing = "signed" if key else "unsigned"
         self.get_logger().info(f"MAVLink 2 on {link.spec.url} as system {config.system_id}, "
                                f"{signing}; tlog {config.tlog_base or 'off'}")
@@ -159,28 +170,44 @@ class MavlinkBridge(Node):
     def _resolve_site(self, now: float) -> None:
         if self.session.telemetry.site is not None or now < self.next_site:
             return
-        self.next_site = now + SITE_RETRY_S
+        self.next_site = math.inf     # one request at a time
 
         def done(values: dict[str, Any] | None) -> None:
+            self.next_site = time.monotonic() + SITE_RETRY_S
             if values is not None and self.session.telemetry.site is None:
                 self.session.telemetry.site = self._site_from(values)
 
         self._get(self.vehicle, list(SITE_PARAMS.values()), done)
 
     # -- Host (io/mavlink_session.py) -------------------------------------------------------
+    def _discover(self) -> None:
+        """Every client now: discovering a server takes seconds on a loaded machine, which
+        a client made at the first command would spend waiting."""
+        from rcl_interfaces.srv import GetParameters, ListParameters, SetParameters
+        from std_srvs.srv import Trigger
+
+        for service in SERVICES:
+            self._client(Trigger, service)
+        for node in (self.fc, self.vehicle):
+            self._client(ListParameters, f"{node}/list_parameters")
+            self._client(GetParameters, f"{node}/get_parameters")
+        self._client(SetParameters, f"{self.fc}/set_parameters")
+
     def _client(self, kind: Any, name: str) -> Any:
         key = (kind.__name__, name)
         if key not in self.callers:
             self.callers[key] = self.create_client(kind, name)
         return self.callers[key]
 
-    def _call(self, kind: Any, name: str, request: Any, done: Callable[[Any], None]) -> None:
+    def _call(self, kind: Any, name: str, request: Any, done: Callable[[Any], None],
+              retry: bool = True) -> None:
+        """Call a service without blocking; ``done(response or None)`` from the loop. A
+        server not discovered yet is waited for until the deadline; an idempotent request
+        (``retry``) is sent again every ``RETRY_S`` without an answer (a server that has
+        not matched a new client's reply reader yet drops the reply)."""
         client = self._client(kind, name)
-        if not client.service_is_ready():
-            done(None)
-            return
-        future = client.call_async(request)
-        self.pending.append((future, time.monotonic() + self.timeout_s, done))
+        self.pending.append([client, request, None, time.monotonic() + self.timeout_s, done,
+                             retry, 0.0])
 
     def call_trigger(self, service: str, done: Callable[[bool | None, str], None]) -> None:
         """Host: a std_srvs/Trigger call."""
@@ -192,18 +219,38 @@ class MavlinkBridge(Node):
             else:
                 done(bool(response.success), response.message)
 
-        self._call(Trigger, service, Trigger.Request(), answered)
+        self._call(Trigger, service, Trigger.Request(), answered, retry=False)
 
     def _get(self, node: str, names: Sequence[str],
              done: Callable[[dict[str, Any] | None], None]) -> None:
-        from rcl_interfaces.srv import GetParameters
+        """``names`` of ``node``: those it does not declare are None. rclpy answers a
+        GetParameters naming one undeclared parameter with no values at all, so the
+        declared ones are listed first (ListParameters), then read."""
+        from rcl_interfaces.srv import GetParameters, ListParameters
 
-        def answered(response: Any) -> None:
-            done(None if response is None else
-                 {n: _value(v) for n, v in zip(names, response.values, strict=False)})
+        def listed(response: Any) -> None:
+            if response is None:
+                done(None)
+                return
+            declared = [n for n in names if n in set(response.result.names)]
+            if not declared:
+                done(dict.fromkeys(names))
+                return
 
-        self._call(GetParameters, f"{node}/get_parameters",
-                   GetParameters.Request(names=list(names)), answered)
+            def answered(got: Any) -> None:
+                if got is None or len(got.values) != len(declared):
+                    done(None)
+                    return
+                out: dict[str, Any] = dict.fromkeys(names)
+                out.update({n: _value(v) for n, v in zip(declared, got.values, strict=True)})
+                done(out)
+
+            self._call(GetParameters, f"{node}/get_parameters",
+                       GetParameters.Request(names=declared), answered)
+
+        prefixes = sorted({n.rpartition(".")[0] for n in names})
+        self._call(ListParameters, f"{node}/list_parameters",
+                   ListParameters.Request(prefixes=prefixes), listed)
 
     def get_parameters(self, names: Sequence[str],
                        done: Callable[[dict[str, Any] | None], None]) -> None:
@@ -231,14 +278,22 @@ class MavlinkBridge(Node):
 
     def _serve_pending(self, now: float) -> None:
         keep = []
-        for future, deadline, done in self.pending:
-            if future.done():
+        for call in self.pending:
+            client, request, future, deadline, done, retry, sent = call
+            if future is not None and future.done():
                 done(future.result())
-            elif now > deadline:
-                future.cancel()
+                continue
+            if now > deadline:
+                if future is not None:
+                    future.cancel()
                 done(None)
-            else:
-                keep.append((future, deadline, done))
+                continue
+            resend = future is not None and retry and now - sent > RETRY_S
+            if (future is None or resend) and client.service_is_ready():
+                if future is not None:
+                    future.cancel()
+                call[2], call[6] = client.call_async(request), now
+            keep.append(call)
         self.pending = keep
 
     # -- the loop ---------------------------------------------------------------------------

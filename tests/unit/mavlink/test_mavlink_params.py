@@ -1,5 +1,5 @@
 """The parameter set: every entry is a real flight-computer parameter, checked by the
-component's own rules, and the README documents exactly this set."""
+component's own rules, and docs/mavlink.md documents exactly this set."""
 
 from __future__ import annotations
 
@@ -12,7 +12,7 @@ import pytest
 from hybrid_sitl.components.flight_computer_params import Params
 from hybrid_sitl.io import mavlink_params as mp
 
-README = Path(__file__).resolve().parents[3] / "README.md"
+DOC = Path(__file__).resolve().parents[3] / "docs" / "mavlink.md"
 
 
 def test_every_entry_is_a_flight_computer_parameter() -> None:
@@ -63,8 +63,6 @@ def test_param_value() -> None:
     assert m.param_value == pytest.approx(457.2)
 
 
-def test_readme_lists_exactly_this_set() -> None:
-    text = README.read_text()
-    section = text[text.index("## Ground station (MAVLink)"):]
-    rows = re.findall(r"^\| `([A-Z_]+)` \| `([a-z_.]+)` \|", section, re.M)
+def test_the_doc_lists_exactly_this_set() -> None:
+    rows = re.findall(r"^\| `([A-Z_]+)` \| `([a-z_.]+)` \|", DOC.read_text(), re.M)
     assert rows == [(e.mavlink_id, e.ros_name) for e in mp.FC_PARAMS]
