@@ -5,8 +5,9 @@ graph file (``graph_plan.plan``: who talks to whom, which nodes run in the conta
 which are isolated) and the run's overrides, starts every isolated node (and the recorder,
 when isolated) in its own process and then the container (``nodes/container.py``: the
 conductor ``sim_clock``, the hosted nodes and the recorder), all with ``--ros-args
---params-file SCENARIO --params-file OVERRIDES``. It shows each process's log lines with
-the node's name, the progress on a terminal, and on the end of the run, Ctrl-C, SIGTERM or
+--params-file SCENARIO --params-file OVERRIDES``, and with ``GraphRun.mavlink`` the MAVLink
+bridge (:meth:`Launcher._start_bridge`). It shows each process's log lines with the node's
+name, the progress on a terminal, and on the end of the run, Ctrl-C, SIGTERM or
 the death of any process stops every process it started (SIGINT, then SIGKILL after a grace
 period), recorder last so the bag is finalised. :class:`ReplayLauncher` does the same for
 ``hybrid-sitl replay``: the bag player and the processes started next to it.

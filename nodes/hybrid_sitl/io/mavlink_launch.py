@@ -1,12 +1,16 @@
 """Starting the MAVLink bridge next to a graph: its command line, the pad's site from a
 scenario, and the readers the container must see before tick 0.
 
-Used by the launcher (``hybrid-sitl run --mavlink``) and by ``hybrid-sitl replay --mavlink``:
-the bridge works from ``/clock`` and the topics alone (:data:`BRIDGE_TOPICS`), so a bag
-played back drives it as a live run does. ``replay`` starts
-``bridge_command(url, tlog=BAG, scenario=scenario_of_the_bag)`` as one more process (the
-bag's ``custom_data`` holds the scenario text), stops it with SIGINT at the end, and
-validates the options first with :func:`check_options`.
+Used by the launcher (``hybrid-sitl run --mavlink``) and meant for ``hybrid-sitl replay BAG
+--mavlink URL``: the bridge works from ``/clock`` and the topics alone
+(:data:`BRIDGE_TOPICS`), so a bag played back drives it as a live run does. Replay checks
+the options first (:func:`check_options`: one line, exit 2), then starts
+``bridge_command(url, tlog=f"{BAG}.replay", scenario=yaml.safe_load(text))`` as one more
+process, ``text`` being the bag's ``custom_data[io.bags.metadata.SCENARIO_YAML]`` (the
+tlog is then ``BAG.replay.tlog``: the run's own ``BAG.tlog`` stays as it was), with
+:func:`write_key` for a signing key, and stops it with SIGINT after the player. Commands
+and parameters have no flight computer to reach in a replay: they are answered FAILED and
+"unavailable".
 """
 
 from __future__ import annotations
@@ -35,8 +39,12 @@ BRIDGE_TOPICS = LATEST_TOPICS + EVENT_TOPICS   # what the bridge subscribes, bes
 
 def site_parameters(scenario: Mapping[str, Any]) -> dict[str, float]:
     """The bridge's ``pad_*`` parameters from a scenario's ``vehicle`` section (its
-    ``gps`` and ``atmosphere`` groups, or their defaults); {} without a vehicle."""
+    ``gps`` and ``atmosphere`` groups, or their defaults); {} without a vehicle. The
+    scenario as loaded (``Scenario.data``) or as the file reads (``ros__parameters``
+    under each node, e.g. ``yaml.safe_load`` of a bag's ``scenario_yaml``)."""
     vehicle = scenario.get("vehicle")
+    if isinstance(vehicle, Mapping) and "ros__parameters" in vehicle:
+        vehicle = vehicle["ros__parameters"]
     if not isinstance(vehicle, Mapping):
         return {}
     gps = vehicle.get("gps") or {}

@@ -309,6 +309,8 @@ def test_fuzz_then_telemetry_and_commands_still_work(rig: Rig) -> None:
         if sent % 50 == 0:
             rig.session.poll(0.0)
     rig.pump(0.5)
+    took = 10.0 - (deadline - time.monotonic())
+    print(f"fuzz: {sent} datagrams in {took:.1f} s, counts {rig.session.counts}")
     assert sent == 3000
     assert rig.session.counts["malformed"] > 500
     rig.host.calls.clear()
