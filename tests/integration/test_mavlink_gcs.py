@@ -90,14 +90,24 @@ def read_tlog(path: Path) -> list[tuple[float, Any]]:
 
 @pytest.mark.slow
 def test_gcs_arms_and_launches_a_manual_flight(tmp_path: Path, graph_env: dict) -> None:
+    """At the wall clock (--manual's default): a container that falls behind a faster
+    --rtf answers services only once per 20 ms, behind the queue of its recorder's /clock
+    events, so a ground station's commands can wait for ever; --t-end leaves the ground
+    station (this test) 25 s on the pad and in the air (sim time runs from tick 0,
+    launched or not)."""
     port, port2 = free_udp_port(), free_udp_port()
     gcs = Gcs(f"udpin:127.0.0.1:{port}")
     bag = tmp_path / "bag"
     summary = tmp_path / "summary.json"
-    run = cli_popen(["run", str(FLIGHT), "--manual", "--rtf", "5", "--t-end", "25",
+    run = cli_popen(["run", str(FLIGHT), "--manual", "--t-end", "25",
                      "--mavlink", f"udpout:127.0.0.1:{port}", "--record", str(bag),
                      "--no-report", "--quiet", "--summary-json", str(summary)], graph_env)
-    alone = None
+    # a second bridge on its own next to the run, forwarding PARAM_SET to SetParameters
+    alone = subprocess.Popen(
+        [sys.executable, "-m", "hybrid_sitl.nodes.mavlink_bridge", "--ros-args",
+         "-r", "__node:=bridge2", "-p", f"url:=udpin:127.0.0.1:{port2}",
+         "-p", "live_parameters:=true"], env=graph_env,
+        stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     try:
         hb = gcs.wait("HEARTBEAT", START_UP_S)
         assert (hb.type, hb.autopilot) == (9, 0) and not hb.base_mode & 128
@@ -112,12 +122,6 @@ def test_gcs_arms_and_launches_a_manual_flight(tmp_path: Path, graph_env: dict) 
         assert values["RCV_MAIN_ALT"] == pytest.approx(457.2)
         assert values["ABT_PC_MAX"] == pytest.approx(6.0e6)
 
-        # a second bridge on its own, forwarding PARAM_SET to SetParameters
-        alone = subprocess.Popen(
-            [sys.executable, "-m", "hybrid_sitl.nodes.mavlink_bridge", "--ros-args",
-             "-r", "__node:=bridge2", "-p", f"url:=udpin:127.0.0.1:{port2}",
-             "-p", "live_parameters:=true"], env=graph_env,
-            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
         gcs2 = Gcs(f"udpout:127.0.0.1:{port2}")
         deadline = time.monotonic() + 60.0
         while time.monotonic() < deadline:
@@ -137,9 +141,8 @@ def test_gcs_arms_and_launches_a_manual_flight(tmp_path: Path, graph_env: dict) 
     finally:
         if run.poll() is None:
             stop(run)
-        if alone is not None:
-            alone_out, _ = stop(alone)
-            assert "dropped 0 unsigned" in alone_out, alone_out
+        alone_out, _ = stop(alone)
+    assert "dropped 0 unsigned" in alone_out, alone_out
     events = [e["name"] for e in json.loads(summary.read_text())["events"]]
     assert events.index("ARMED") < events.index("LAUNCH_COMMANDED") \
         < events.index("LAUNCH_DETECTED")

@@ -44,8 +44,8 @@ Parameters:
 - ``service_timeout_s`` [s, wall]: longest wait for a service (discovery included) and its
   answer (10).
 Exit 2 with one line on a bad URL, a port in use or a bad signing key. A second bridge
-next to one already running needs a name of its own (``--ros-args -r __node:=NAME``): two
-nodes of one name lose their service replies.
+next to one already running should get a name of its own (``--ros-args -r __node:=NAME``;
+ROS 2 tools and the log topic tell nodes apart by name).
 """
 
 from __future__ import annotations
@@ -286,6 +286,9 @@ class MavlinkBridge(Node):
             if now > deadline:
                 if future is not None:
                     future.cancel()
+                what = "no answer" if future is not None else "no server"
+                self.get_logger().warning(f"{client.srv_name}: {what} within "
+                                          f"{self.timeout_s:g} s")
                 done(None)
                 continue
             resend = future is not None and retry and now - sent > RETRY_S
