@@ -5,8 +5,9 @@ graph file (``graph_plan.plan``: who talks to whom, which nodes run in the conta
 which are isolated) and the run's overrides, starts every isolated node (and the recorder,
 when isolated) in its own process and then the container (``nodes/container.py``: the
 conductor ``sim_clock``, the hosted nodes and the recorder), all with ``--ros-args
---params-file SCENARIO --params-file OVERRIDES``. It shows each process's log lines with
-the node's name, the progress on a terminal, and on the end of the run, Ctrl-C, SIGTERM or
+--params-file SCENARIO --params-file OVERRIDES``, and with ``GraphRun.mavlink`` the MAVLink
+bridge (:meth:`Launcher._start_bridge`). It shows each process's log lines with the node's
+name, the progress on a terminal, and on the end of the run, Ctrl-C, SIGTERM or
 the death of any process stops every process it started (SIGINT, then SIGKILL after a grace
 period), recorder last so the bag is finalised. :class:`ReplayLauncher` does the same for
 ``hybrid-sitl replay``: the bag player and the processes started next to it.
@@ -57,6 +58,16 @@ class GraphRun:
     scenario_name: str = ""
     custom_data: dict[str, str] = field(default_factory=dict)   # into the bag's metadata
     extra_args: dict[str, list[str]] = field(default_factory=dict)
+    mavlink: MavlinkOptions | None = None   # a MAVLink bridge next to the graph (--mavlink)
+
+
+@dataclass(frozen=True)
+class MavlinkOptions:
+    """The MAVLink bridge of a run (``hybrid-sitl run --mavlink``), already checked."""
+
+    url: str
+    tlog: Path                  # base of the .tlog files (the bag path)
+    key: bytes | None = None    # signing key (file or passphrase, resolved)
 
 
 @dataclass
@@ -262,6 +273,8 @@ class Launcher:
         graph = plan(run.scenario, run.nodes, isolate=run.isolate)
         tmp = Path(tempfile.mkdtemp(prefix="hybrid_sitl_run_"))
         graph_file = tmp / "graph.json"
+        if run.mavlink is not None:
+            self._start_bridge(run.mavlink, graph, tmp)
         graph_file.write_text(json.dumps(graph, indent=1))
         overrides = tmp / "overrides.yaml"
         overrides.write_text(yaml.safe_dump(self.overrides(graph_file), sort_keys=False))
@@ -295,6 +308,16 @@ class Launcher:
                     return GraphOutcome(failed,
                                         f"node {name} exited with code {code}",
                                         wall_time_s=time.monotonic() - wall0)
+
+    def _start_bridge(self, options: MavlinkOptions, graph: dict, tmp: Path) -> None:
+        """The MAVLink bridge as one more process (``io/mavlink_launch.py``); the container
+        waits for its readers before tick 0."""
+        from hybrid_sitl.io import mavlink_launch
+
+        mavlink_launch.add_bridge_readers(graph)
+        key_file = mavlink_launch.write_key(options.key, tmp) if options.key else ""
+        self.start(mavlink_launch.NODE, mavlink_launch.bridge_command(
+            options.url, tlog=options.tlog, scenario=self.run.scenario, key_file=key_file))
 
     def _outcome(self, code: int, wall0: float) -> GraphOutcome:
         head, _, reason = self.end_line.partition(" reason=")
