@@ -288,7 +288,7 @@ TABLE_HEAD = ("case", "run", "quantity", "paper", "ours", "difference", "toleran
 
 def table_rows(runs: Sequence[RunResult]) -> list[tuple[str, ...]]:
     """One row per check of every run (the columns of :data:`TABLE_HEAD`)."""
-    rows = []
+    rows: list[tuple[str, ...]] = []
     for run in runs:
         for cr in run.checks:
             c = cr.check

@@ -21,7 +21,7 @@ from typing import Any
 
 import pytest
 
-from conftest_graph import REPO, assert_no_orphans, cli_popen
+from conftest_graph import REPO, assert_no_orphans, cli, cli_popen
 
 os.environ.setdefault("MAVLINK20", "1")
 from pymavlink import mavutil  # noqa: E402
@@ -188,4 +188,38 @@ def test_mavproxy_headless(tmp_path: Path, graph_env: dict) -> None:
     print(f"MAVProxy: parameters {first_param - first_hb:.2f} s after the first heartbeat, "
           f"{len(att)} ATTITUDE at {rate:.2f} Hz")
     assert len(att) > 100 and 12.0 <= rate <= 21.0, (len(att), rate)
+    assert_no_orphans(graph_env["HYBRID_SITL_TEST_TAG"])
+
+
+@pytest.mark.slow
+def test_replay_shows_a_recorded_flight(tmp_path: Path, graph_env: dict) -> None:
+    """``replay BAG --mavlink URL``: the recorded flight in a ground station as a live run
+    shows it (rocket heartbeat, the pad's site from the scenario in the bag, the climb,
+    the flight's events as STATUSTEXT), its tlog BAG.replay.tlog beside the bag and the
+    run's own tlog name left alone."""
+    bag = tmp_path / "bag"
+    res = cli(["run", str(FLIGHT), "--engine", "batch", "--t-end", "9", "--record", str(bag),
+               "--no-report", "--quiet"], graph_env, timeout=240)
+    assert res.returncode == 0, res.stdout + res.stderr
+    port = free_udp_port()
+    gcs = Gcs(f"udpin:127.0.0.1:{port}")
+    replay = cli_popen(["replay", str(bag), "--rate", "2", "--mavlink",
+                        f"udpout:127.0.0.1:{port}"], graph_env)
+    try:
+        hb = gcs.wait("HEARTBEAT", START_UP_S)
+        assert hb.type == 9
+        pos = gcs.wait("GLOBAL_POSITION_INT", 30.0, lambda m: m.relative_alt > 200_000)
+        # Overberg (the scenario's gps.latitude_deg/longitude_deg): near 34.6 S, 20.3 E
+        assert pos.lat / 1e7 == pytest.approx(-34.6, abs=0.2)
+        assert pos.lon / 1e7 == pytest.approx(20.3, abs=0.2)
+        out, err = replay.communicate(timeout=120)
+        assert replay.returncode == 0, out + err
+    finally:
+        if replay.poll() is None:
+            stop(replay)
+    texts = [m.text for m in gcs.seen if m.get_type() == "STATUSTEXT"]
+    assert any("LAUNCH_DETECTED" in t for t in texts), texts
+    assert not Path(f"{bag}.tlog").exists()
+    log = [m for _, m in read_tlog(Path(f"{bag}.replay.tlog"))]
+    assert sum(m.get_type() == "ATTITUDE" for m in log) > 20
     assert_no_orphans(graph_env["HYBRID_SITL_TEST_TAG"])

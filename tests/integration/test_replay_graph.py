@@ -237,8 +237,8 @@ def test_a_process_next_to_the_player(toy_bags: dict[str, Path], env: dict[str, 
     clock, _, _ = recorded(toy_bags["mcap"])
     code = play({"bag": str(toy_bags["mcap"]), "rate": 0.0, "end_s": MAX_TIME_S,
                  "wait_for": ("/sidecar",)},
-                {"sidecar": [sys.executable, str(LISTENER), "listen", str(out), topics.ODOM,
-                             ODOM_TYPE, "sidecar"]})
+                lambda tmp: {"sidecar": [sys.executable, str(LISTENER), "listen", str(out),
+                                         topics.ODOM, ODOM_TYPE, "sidecar"]})
     assert code == 0
     assert [t for t, _, _ in json.loads(out.read_text())["ticks"]] == clock
     assert_no_orphans(env[TAG])

@@ -1,10 +1,12 @@
 """``hybrid-sitl replay BAG``: a recorded flight back on the sim clock, or avionics re-run on it.
 
     replay BAG [--rate R] [--topics T ...] [--start S] [--end S] [--loop]
-               [--participant NAME]... [--wait-for NAME]... [--mavlink URL]
+               [--participant NAME]... [--wait-for NAME]...
+               [--mavlink URL [--mavlink-key FILE | --mavlink-passphrase TEXT]]
         publish /clock and every recorded message at its recorded time, as
         ``ros2 bag play --clock`` (nodes/bag_player.py); --rate 0: as fast as the
-        subscribers take it, in lockstep with the --participant nodes
+        subscribers take it, in lockstep with the --participant nodes; --mavlink: the
+        MAVLink bridge on the replayed flight (tlog BAG.replay.tlog; docs/mavlink.md)
     replay BAG --into NODE [--component module:Class] [--scenario FILE]
                [--set NODE.PARAM=VALUE]... [--participant NAME] [--tolerance S]
                [--end S] [--record PATH] [--json FILE]
@@ -26,6 +28,7 @@ import math
 import shutil
 import sys
 import tempfile
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -56,7 +59,13 @@ def register(sub: Any) -> None:
     r.add_argument("--wait-for", action="append", default=[], metavar="NAME",
                    help="start once this node is up and hears /clock (no lockstep)")
     r.add_argument("--mavlink", metavar="URL",
-                   help="also start the MAVLink bridge on the replayed flight")
+                   help="also serve the replayed flight to a ground station over MAVLink 2 "
+                        "(tlog: BAG.replay.tlog)")
+    key = r.add_mutually_exclusive_group()
+    key.add_argument("--mavlink-key", type=Path, metavar="FILE",
+                     help="sign MAVLink with this 32-byte key")
+    key.add_argument("--mavlink-passphrase", metavar="TEXT",
+                     help="sign MAVLink with sha256(TEXT), as MAVProxy's 'signing key TEXT'")
     r.add_argument("--into", metavar="NODE",
                    help="re-run NODE (flight_computer, ...) on the recorded inputs and "
                         "compare its outputs with the recorded ones")
@@ -84,6 +93,9 @@ def _check_args(args: argparse.Namespace) -> None:
         raise ScenarioError(f"--rate {args.rate}: must be in [0, 1000]")
     if args.start is not None and args.end is not None and args.start > args.end:
         raise ScenarioError(f"--start {args.start} is after --end {args.end}")
+    if args.mavlink is None and (args.mavlink_key is not None
+                                 or args.mavlink_passphrase is not None):
+        raise ScenarioError("--mavlink-key/--mavlink-passphrase: need --mavlink")
     args.participant = [n if n.startswith("/") else f"/{n}" for n in args.participant]
     args.wait_for = [n if n.startswith("/") else f"/{n}" for n in args.wait_for]
     if args.into is None:
@@ -126,13 +138,30 @@ def cmd_replay(args: argparse.Namespace) -> int:
 
 
 # -- publishing the bag --------------------------------------------------------------------
-def mavlink_command(url: str) -> list[str]:
-    """The MAVLink bridge's command line next to the player (on the player's /clock)."""
+def mavlink_command(args: argparse.Namespace, tmp: Path) -> list[str]:
+    """The MAVLink bridge's command line next to the player: it works from the player's
+    /clock and topics; its pad site comes from the scenario recorded in the bag, its tlog is
+    ``BAG.replay.tlog`` (the run's own BAG.tlog stays as it was). URL, port and key are
+    checked here (one line, exit 2) before anything starts."""
+    url = args.mavlink
     if importlib.util.find_spec(MAVLINK_MODULE) is None:
         raise ScenarioError(f"--mavlink {url}: the MAVLink bridge ({MAVLINK_MODULE}) is not "
                             "in this installation")
-    return [sys.executable, "-m", MAVLINK_MODULE, "--ros-args", "-p", "use_sim_time:=true",
-            "-p", f"url:={url}"]
+    from hybrid_sitl.io import mavlink_launch
+    from hybrid_sitl.io.bags.metadata import SCENARIO_YAML, bag_info
+    from hybrid_sitl.io.mavlink_link import LinkError
+    from hybrid_sitl.io.mavlink_signing import SigningError
+
+    try:
+        key = mavlink_launch.check_options(url, args.mavlink_key, args.mavlink_passphrase)
+    except (LinkError, SigningError) as exc:
+        raise ScenarioError(str(exc)) from None
+    text = bag_info(args.path).custom_data.get(SCENARIO_YAML, "")
+    scenario = yaml.safe_load(text) if text else None
+    key_file = mavlink_launch.write_key(key, tmp) if key else ""
+    return mavlink_launch.bridge_command(url, tlog=f"{args.path}.replay",
+                                         scenario=scenario if isinstance(scenario, dict)
+                                         else None, key_file=key_file)
 
 
 def _player_params(values: dict[str, Any]) -> Any:
@@ -151,19 +180,26 @@ def _player_params(values: dict[str, Any]) -> Any:
     return params
 
 
-def sidecars(args: argparse.Namespace) -> dict[str, list[str]]:
+def sidecars(args: argparse.Namespace, tmp: Path) -> dict[str, list[str]]:
     """The processes started next to the player (name -> command line): the hook for tools
     that work on the replayed flight, on its /clock."""
-    return {"mavlink_bridge": mavlink_command(args.mavlink)} if args.mavlink else {}
+    return {"mavlink_bridge": mavlink_command(args, tmp)} if args.mavlink else {}
 
 
-def play(values: dict[str, Any], extra: dict[str, list[str]]) -> int:
-    """Run the player (``values``: its parameters) and the ``extra`` processes to the end
-    of the replay; the outcome's exit code (one line on stderr when it is not 0)."""
+def play(values: dict[str, Any],
+         extra: Callable[[Path], dict[str, list[str]]] = lambda tmp: {}) -> int:
+    """Run the player (``values``: its parameters) and the processes ``extra(tmp)`` names
+    (``tmp``: a directory for their files, removed after the replay) to the end of the
+    replay; the outcome's exit code (one line on stderr when it is not 0)."""
     from hybrid_sitl.engine.launcher import PLAYER, ReplayLauncher, ReplayRun
 
     _player_params(values)
     tmp = Path(tempfile.mkdtemp(prefix="hybrid_sitl_replay_"))
+    try:
+        processes = extra(tmp)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
     errors: list[str] = []
 
     def log(line: str) -> None:
@@ -176,7 +212,7 @@ def play(values: dict[str, Any], extra: dict[str, list[str]]) -> int:
         clean = {k: (list(v) if isinstance(v, tuple) else v) for k, v in values.items()
                  if v not in ((), [], None)}
         params_file.write_text(yaml.safe_dump({PLAYER: {"ros__parameters": clean}}))
-        outcome = ReplayLauncher(ReplayRun(params_file, extra), log=log).execute()
+        outcome = ReplayLauncher(ReplayRun(params_file, processes), log=log).execute()
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     if outcome.exit_code in (exit_codes.SIGINT, exit_codes.SIGTERM):
@@ -195,7 +231,7 @@ def _replay(args: argparse.Namespace) -> int:
         "topics": tuple(args.topics or ()), "start_s": args.start or 0.0,
         "end_s": MAX_TIME_S if args.end is None else args.end, "loop": args.loop,
         "participants": tuple(args.participant), "wait_for": tuple(args.wait_for)}
-    return play(values, sidecars(args))
+    return play(values, lambda tmp: sidecars(args, tmp))
 
 
 # -- replay into a component ---------------------------------------------------------------
@@ -239,7 +275,7 @@ def _collect_from_participant(args: argparse.Namespace, plan: Any) -> tuple[int,
         code = play({"bag": str(args.path), "rate": args.rate or 0.0, "topics": plan.inputs,
                      "start_s": 0.0, "end_s": MAX_TIME_S if args.end is None else args.end,
                      "participants": tuple(args.participant), "collect_topics": plan.outputs,
-                     "collect_bag": str(out)}, sidecars(args))
+                     "collect_bag": str(out)}, lambda tmp: sidecars(args, tmp))
         return code, (list(read_bag(out)) if code == 0 else [])
     finally:
         shutil.rmtree(tmp, ignore_errors=True)

@@ -46,11 +46,9 @@ def quaternion_matrix(w: float, x: float, y: float, z: float) -> Mat3:
 
 def ned_frd_matrix(r_enu_flu: Mat3) -> Mat3:
     """R_ned_frd = T R_enu_flu S (module docstring)."""
-    r = r_enu_flu
-    s = (1.0, -1.0, -1.0)
-    return (tuple(r[1][j] * s[j] for j in range(3)),     # north row
-            tuple(r[0][j] * s[j] for j in range(3)),     # east row
-            tuple(-r[2][j] * s[j] for j in range(3)))    # down row
+    (a, b, c), (d, e, f), (g, h, i) = r_enu_flu
+    # rows north, east, down; the columns of FLU -> FRD flip y and z
+    return ((d, -e, -f), (a, -b, -c), (-g, h, i))
 
 
 def euler_ned_frd(w: float, x: float, y: float, z: float) -> Vec3:
@@ -76,7 +74,9 @@ def enu_to_ned(v: Vec3) -> Vec3:
 
 def body_to_world(r_enu_flu: Mat3, v: Vec3) -> Vec3:
     """A body FLU vector in world ENU."""
-    return tuple(sum(r_enu_flu[i][j] * v[j] for j in range(3)) for i in range(3))
+    (a, b, c), (d, e, f), (g, h, i) = r_enu_flu
+    x, y, z = v
+    return a * x + b * y + c * z, d * x + e * y + f * z, g * x + h * y + i * z
 
 
 def heading_deg(yaw_rad: float) -> float:

@@ -87,7 +87,7 @@ def _host(url: str, text: str) -> str:
     if not text:
         raise _bad(url, "missing host")
     try:
-        return socket.getaddrinfo(text, None, socket.AF_INET)[0][4][0]
+        return str(socket.getaddrinfo(text, None, socket.AF_INET)[0][4][0])
     except (socket.gaierror, UnicodeError):
         raise _bad(url, f"cannot resolve host {text!r}") from None
 

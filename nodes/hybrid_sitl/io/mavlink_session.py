@@ -51,12 +51,12 @@ class Host(Protocol):
         """Call a std_srvs/Trigger service: done(success, message), success None when
         there is no such service or no answer came in time."""
 
-    def get_parameters(self, names: Sequence[str],
+    def read_fc_parameters(self, names: Sequence[str],
                        done: Callable[[dict[str, Any] | None], None]) -> None:
         """Read the flight computer's parameters: done({name: value or None (not
         declared)}) or done(None) when the node did not answer."""
 
-    def set_parameter(self, name: str, value: bool | float,
+    def write_fc_parameter(self, name: str, value: bool | float,
                       done: Callable[[bool, str], None]) -> None:
         """Set one flight-computer parameter: done(successful, reason)."""
 
@@ -334,7 +334,7 @@ class Session:
             for fn in waiting:
                 fn()
 
-        self.host.get_parameters(params.ROS_NAMES, done)
+        self.host.read_fc_parameters(params.ROS_NAMES, done)
 
     def _send_param(self, index: int) -> None:
         assert self.values is not None
@@ -368,4 +368,4 @@ class Session:
                 return
             self._read_params(lambda: self._send_param(index))
 
-        self.host.set_parameter(p.ros_name, params.typed(p.ros_name, value), applied)
+        self.host.write_fc_parameter(p.ros_name, params.typed(p.ros_name, value), applied)

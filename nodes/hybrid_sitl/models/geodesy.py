@@ -12,6 +12,7 @@ cos phi sin lam, sin phi). Heights are above the WGS84 ellipsoid (as NavSatFix w
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -73,7 +74,7 @@ def enu_rotation(latitude_deg: float, longitude_deg: float) -> np.ndarray:
     return np.array([[-sl, cl, 0.0], [-sp * cl, -sp * sl, cp], [cp * cl, cp * sl, sp]])
 
 
-def enu_to_ecef(enu_m: np.ndarray, latitude_deg: float, longitude_deg: float,
+def enu_to_ecef(enu_m: np.ndarray | Sequence[float], latitude_deg: float, longitude_deg: float,
                 height_m: float) -> np.ndarray:
     """ECEF of a point given in the ENU frame anchored at the geodetic origin."""
     origin = geodetic_to_ecef(latitude_deg, longitude_deg, height_m)
@@ -87,7 +88,7 @@ def ecef_to_enu(ecef_m: np.ndarray, latitude_deg: float, longitude_deg: float,
     return enu_rotation(latitude_deg, longitude_deg) @ (np.asarray(ecef_m, float) - origin)
 
 
-def enu_to_geodetic(enu_m: np.ndarray, latitude_deg: float, longitude_deg: float,
+def enu_to_geodetic(enu_m: np.ndarray | Sequence[float], latitude_deg: float, longitude_deg: float,
                     height_m: float) -> tuple[float, float, float]:
     """(latitude_deg, longitude_deg, height above ellipsoid m) of a local ENU point."""
     return ecef_to_geodetic(enu_to_ecef(enu_m, latitude_deg, longitude_deg, height_m))

@@ -53,6 +53,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable, Sequence
+from functools import partial
 from typing import Any
 
 import rclpy
@@ -252,12 +253,12 @@ class MavlinkBridge(Node):
         self._call(ListParameters, f"{node}/list_parameters",
                    ListParameters.Request(prefixes=prefixes), listed)
 
-    def get_parameters(self, names: Sequence[str],
+    def read_fc_parameters(self, names: Sequence[str],
                        done: Callable[[dict[str, Any] | None], None]) -> None:
         """Host: the flight computer's parameters."""
         self._get(self.fc, names, done)
 
-    def set_parameter(self, name: str, value: bool | float,
+    def write_fc_parameter(self, name: str, value: bool | float,
                       done: Callable[[bool, str], None]) -> None:
         """Host: set one flight-computer parameter."""
         from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
@@ -303,7 +304,7 @@ class MavlinkBridge(Node):
     def _take(self, now: float) -> None:
         session = self.session
         for topic, sub in self.event_subs.items():
-            take_all(sub, lambda m, t=topic: session.event(t, from_ros(m)))
+            take_all(sub, partial(_event, session, topic))
         if now < self.next_data:
             return
         self.next_data = now + DATA_PERIOD_S
@@ -331,7 +332,7 @@ class MavlinkBridge(Node):
     def close(self) -> None:
         """The last events, the counts, the tlogs."""
         for topic, sub in self.event_subs.items():
-            take_all(sub, lambda m, t=topic: self.session.event(t, from_ros(m)))
+            take_all(sub, partial(_event, self.session, topic))
         c = self.session.counts
         files = ", ".join(str(p) for p in self.session.tlog_files()) or "none"
         self.get_logger().info(
@@ -340,6 +341,11 @@ class MavlinkBridge(Node):
             f"replayed, {c['malformed']} malformed; tlog: {files}")
         self.session.close()
         self.readers.destroy_node()
+
+
+def _event(session: Session, topic: str, msg: Any) -> None:
+    """One event message into the session."""
+    session.event(topic, from_ros(msg))
 
 
 def main() -> None:

@@ -48,10 +48,10 @@ class FakeHost:
         else:
             done(*answer)
 
-    def get_parameters(self, names, done) -> None:
+    def read_fc_parameters(self, names, done) -> None:
         done({n: self.values.get(n) for n in names})
 
-    def set_parameter(self, name: str, value: Any, done) -> None:
+    def write_fc_parameter(self, name: str, value: Any, done) -> None:
         self.sets.append((name, value))
         self.values[name] = value
         done(True, "")

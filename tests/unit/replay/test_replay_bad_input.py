@@ -3,9 +3,9 @@ started (no ROS process: these run before the player would)."""
 
 from __future__ import annotations
 
-import importlib.util
 import re
 import shutil
+import socket
 from collections.abc import Callable
 from pathlib import Path
 
@@ -13,7 +13,6 @@ import pytest
 
 from hybrid_sitl import topics
 from hybrid_sitl.cli import main
-from hybrid_sitl.cli.replay import MAVLINK_MODULE
 from hybrid_sitl.io.bags import BagWriter, bag_info
 from hybrid_sitl.io.bags.metadata import COMMAND_LINE
 
@@ -163,9 +162,22 @@ def test_record_path_must_be_new(main_bag: Path, tmp_path: Path,
                     f"--record {tmp_path}: already exists")
 
 
-def test_mavlink_needs_the_bridge(main_bag: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    if importlib.util.find_spec(MAVLINK_MODULE) is not None:
-        pytest.skip("the MAVLink bridge is installed: tests/integration covers --mavlink")
-    one_line_exit_2(["replay", str(main_bag), "--mavlink", "udpout:127.0.0.1:14550"], capsys,
-                    f"--mavlink udpout:127.0.0.1:14550: the MAVLink bridge ({MAVLINK_MODULE})"
-                    " is not in this installation")
+@pytest.mark.parametrize(("extra", "message"), [
+    (["--mavlink", "bogus:1:2"], "MAVLink URL 'bogus:1:2'"),
+    (["--mavlink", "udpout:127.0.0.1:99999"], "port '99999'"),
+    (["--mavlink-passphrase", "x"], "--mavlink-key/--mavlink-passphrase: need --mavlink"),
+    (["--mavlink", "udpout:127.0.0.1:14550", "--mavlink-key", "/nonexistent.key"],
+     "cannot read it"),
+])
+def test_bad_mavlink_options(extra: list[str], message: str, main_bag: Path,
+                             capsys: pytest.CaptureFixture[str]) -> None:
+    """Checked before the player or the bridge starts: one line, exit 2."""
+    one_line_exit_2(["replay", str(main_bag), *extra], capsys, message)
+
+
+def test_mavlink_port_in_use(main_bag: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as taken:
+        taken.bind(("127.0.0.1", 0))
+        port = taken.getsockname()[1]
+        one_line_exit_2(["replay", str(main_bag), f"--mavlink=udpin:127.0.0.1:{port}"],
+                        capsys, "port in use")
