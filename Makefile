@@ -21,7 +21,7 @@ KERNEL_C := $(KERNEL_DIR)/_kernel6.c
 KERNEL_STAMP := $(KERNEL_DIR)/.kernel6.stamp
 KERNEL_CFLAGS := -O2 -fPIC -shared -std=c11 -Wall -ffp-contract=off -fno-fast-math -fno-builtin-pow
 
-.PHONY: all setup kernel run test test-fast lint typecheck bench lock clean
+.PHONY: all setup kernel run test test-fast lint typecheck bench docs lock clean
 
 all: setup
 setup: $(WS_STAMP) $(KERNEL_STAMP)
@@ -65,6 +65,10 @@ lint: $(VENV_STAMP)
 # the package (it ships py.typed), with the [tool.mypy] settings of pyproject.toml
 typecheck: $(VENV_STAMP)
 	$(VENV)/bin/mypy --config-file pyproject.toml
+
+# the generated tables of docs/ (validation, flights, performance): docs/generate.py
+docs: setup
+	$(WITH_WS) python docs/generate.py
 
 bench: setup
 	$(WITH_WS) for b in bench/*.py; do echo "== $$b"; python $$b || exit 1; done
