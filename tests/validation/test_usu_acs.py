@@ -20,12 +20,15 @@ Measured on this machine (batch engine, seed 0); paper, ours, difference, tolera
 
 The ordering holds (82 > 36 > 20 > 8 deg, case 1 unstable). Two targets are missed, and the
 tests say so with strict xfails (they fail the day the numbers change):
-- case 4 does not stay inside +/-3 deg over its last 20 s: after its first burn (3.3 s,
+- case 4 does not stay inside +/-3 deg over its last 20 s: after its first burn (3.1 s,
   7.6 deg) it coasts back at 0.22 deg/s, crosses the envelope between about 25 and 48 s and
   leaves it on the other side. With switching lines through the envelope's corners
   (eq. 3.10) a coast slower than the envelope height meets the upper line beyond theta_TE,
   at theta_TE + tau (omega_TE - omega), so no coasting limit cycle stays inside: the
-  thesis' "held" must have been a slow drift inside at the end of its 60 s;
+  thesis' "held" must have been a slow drift inside at the end of its 60 s (a two-sided
+  limit cycle of minimum pulses Delta spans 2 theta_TE + tau (2 omega_TE - Delta), about
+  10 deg; the other readings of chapter 3 checked in docs/acs.md break cases 1-3 or the
+  text);
 - case 1's J: the thesis' 39 N s is 1.295 F t_min; its own burn profile (eq. 4.5 with
   Table 4.1) gives F (t_min + 2 zeta / w_n) = 1.109 F t_min, which we reproduce.
 The five runs take about 60 s of CPU together on this shared 2-core machine (slow-marked).

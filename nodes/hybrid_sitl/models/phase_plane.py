@@ -27,6 +27,13 @@ case 4 start (zero angle, 5 deg/s) inside the band (the upper line crosses zero 
 ``tau = 2.5 s`` (slope -0.4 1/s) the line crosses at 2.8 deg/s, case 4 starts outside and
 cases 1-3 inside, as the thesis describes. So ``tau`` is a time constant in seconds.
 
+The corners and the half-height are the printed ones (eq. 3.10: ``+ (omega_TE +
+theta_TE/tau)``; section 3.0: the height "twice the value of the minimum induced angular
+velocity change"), and cases 1-3 bear them out: case 1 coasts at 5 deg/s to the upper line
+at ``tau (omega_TE + theta_TE/tau - 5 deg/s)`` = 70 deg before its first burn (the thesis:
+"displaced by as much as 82 degrees"). Lines through the other corners, or a half-height of
+``N t_min / (2 I_a)``, lower cases 1-3's deviations well below the thesis' (docs/acs.md).
+
 Angle errors (section 3.1): the attitude is given as aerospace Euler angles (bank phi,
 elevation theta, azimuth psi: the 3-2-1 sequence of the FRD body relative to local
 north-east-down, the thesis' frames), converted from our quaternion (FLU body -> ENU world)
