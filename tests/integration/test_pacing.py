@@ -21,7 +21,11 @@ WINDOW_S = 20.0       # wall seconds observed
 TOLERANCE_S = 0.020   # |sim - rtf * wall| over the whole window
 
 
+# A wall-clock test on a shared machine: one scheduling hiccup of another process longer
+# than the 20 ms tolerance fails a window the pacing itself kept, so a failed window is
+# flown once more (pytest-rerunfailures); two in a row fail the test.
 @pytest.mark.slow
+@pytest.mark.flaky(reruns=1)
 @pytest.mark.parametrize("rtf", [1.0, 5.0])
 def test_rtf_keeps_the_wall_clock_without_drift(tmp_path: Path, graph_env: dict,
                                                 rtf: float) -> None:

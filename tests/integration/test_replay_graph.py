@@ -206,7 +206,8 @@ def test_replay_into_our_flight_computer_node_over_dds(phoenix_bag: Path, env: d
     mine = [(r.topic, r.t_ns, r.msg) for r in read_bag(out)]
     outputs = sorted({t for t, _, _ in mine})
     theirs = [(r.topic, r.t_ns, r.msg) for r in read_bag(phoenix_bag, outputs)]
-    assert sum(1 for t, _, _ in mine if t == topics.FC_STATE) == 261
+    # one state per 20 ms bus step (the scenario's step_s) over 0 ... 2.6 s
+    assert sum(1 for t, _, _ in mine if t == topics.FC_STATE) == 131
     assert sorted(mine, key=lambda m: (m[0], m[1])) == sorted(theirs, key=lambda m: (m[0], m[1]))
     assert_no_orphans(env[TAG])
 

@@ -14,7 +14,9 @@ Ctrl-C cancels what has not finished and re-raises. The LocalCluster's worker pr
 start with SIGINT ignored (a disposition that survives their exec), so a Ctrl-C on the
 terminal, which reaches the whole process group, stops the campaign through the client
 alone, which then closes the cluster, instead of killing each worker mid-run with a
-traceback.
+traceback. Dask's own logging is silenced below CRITICAL: closing a cluster under pending
+work makes it log connection tracebacks that say nothing to a user, while a run's failure,
+a killed worker's included, reaches its row.
 """
 
 from __future__ import annotations
@@ -69,7 +71,7 @@ def open_client(workers: int | None = None, scheduler: str | None = None, *,
         with _sigint_ignored() if main else nullcontext():
             cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
                                    host="127.0.0.1", dashboard_address="127.0.0.1:0",
-                                   worker_dashboard_address=None, silence_logs=logging.ERROR)
+                                   worker_dashboard_address=None, silence_logs=logging.CRITICAL)
         client = Client(cluster)
     try:
         if engine == "graph":

@@ -44,6 +44,8 @@ def parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     """Entry point: parse, dispatch, turn bad input into one line and exit code 2."""
     args = parser().parse_args(argv)
+    # the command line as given (a bag records it): argv when called in-process
+    args.command_line = ["hybrid-sitl", *(sys.argv[1:] if argv is None else argv)]
     os.environ.setdefault("MPLBACKEND", "Agg")
     notices.install("hybrid-sitl")
     func: Callable[[argparse.Namespace], int] = args.func

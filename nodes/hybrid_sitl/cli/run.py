@@ -115,8 +115,7 @@ def _run_batch(scen: Any, args: argparse.Namespace, bag: Path) -> dict[str, Any]
                        scenario_name=scen.name, progress=progress)
     progress(None)
     if not args.no_record:   # the bag carries the scenario text and the command line
-        custom = run_custom_data(scen.path, "batch", scen.run.seed,
-                                 ["hybrid-sitl", *sys.argv[1:]])
+        custom = run_custom_data(scen.path, "batch", scen.run.seed, args.command_line)
         with BagWriter(bag, storage=args.storage, topics=plan(scen.data, scen.nodes)["topics"],
                        custom_data=custom) as w:
             for rec in result.records:
@@ -146,7 +145,7 @@ def _run_graph(scen: Any, args: argparse.Namespace, bag: Path,
                    report_dir=None if args.no_report or args.no_record else bag / "report",
                    mavlink=mavlink(bag) if mavlink else None,
                    custom_data=run_custom_data(scen.path, "graph", scen.run.seed,
-                                               ["hybrid-sitl", *sys.argv[1:]]))
+                                               args.command_line))
     # --quiet hides the nodes' INFO lines, never their warnings and errors.
     log = (lambda line: None if "] [INFO]" in line or line.endswith("] [INFO]")
            else print(line, flush=True)) if args.quiet else None

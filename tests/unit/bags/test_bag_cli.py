@@ -4,6 +4,7 @@ batch bag carries, determinism of batch bags, and bad input: one line, exit 2.""
 from __future__ import annotations
 
 import csv
+import shlex
 import shutil
 import time
 from collections import defaultdict
@@ -11,7 +12,7 @@ from pathlib import Path
 
 import pytest
 import yaml
-from bag_recording import record_flight
+from bag_recording import FLIGHT_ARGS, record_flight
 
 from hybrid_sitl import scenario, topics
 from hybrid_sitl.cli import main
@@ -60,7 +61,9 @@ def test_batch_bag_carries_the_run_parameters(flight_bag: Path) -> None:
     assert custom[SCENARIO_FILE] == str(PHOENIX)
     assert custom[SCENARIO_YAML] == PHOENIX.read_text()
     assert (custom[ENGINE], custom[SEED]) == ("batch", "3")
-    assert custom[COMMAND_LINE].startswith("hybrid-sitl ")
+    # the command line as given to main(), not the test runner's sys.argv
+    assert shlex.split(custom[COMMAND_LINE]) == [
+        "hybrid-sitl", "run", str(PHOENIX), *FLIGHT_ARGS, "--record", str(flight_bag)]
     meta = yaml.safe_load((flight_bag / "metadata.yaml").read_text())
     assert meta["rosbag2_bagfile_information"]["custom_data"][SCENARIO_YAML] == \
         PHOENIX.read_text()

@@ -18,6 +18,9 @@ import pytest
 from hybrid_sitl.campaign.results import read_rows
 
 REPO = Path(__file__).resolve().parents[3]
+# enough runs that the campaign is still flying when the test's SIGINT lands, however
+# loaded the machine (a toy run takes about 2 s of a worker)
+RUNS = 12
 DISPERSIONS = """
 dispersions:
   vehicle.mass.dry_mass_kg: {distribution: normal, std: 1.0, bounds: [12, 18]}
@@ -34,7 +37,7 @@ def test_ctrl_c_keeps_finished_runs_and_resume_completes(tmp_path: Path, toy_pat
     disp = tmp_path / "disp.yaml"
     disp.write_text(DISPERSIONS)
     out = tmp_path / "out"
-    args = [str(toy_path), "--dispersions", str(disp), "--runs", "4", "--workers", "2",
+    args = [str(toy_path), "--dispersions", str(disp), "--runs", str(RUNS), "--workers", "2",
             "--out", str(out)]
     env = {**os.environ, "PYTHONPATH": os.pathsep.join(
         p for p in (str(REPO / "nodes"), os.environ.get("PYTHONPATH")) if p)}
@@ -62,7 +65,7 @@ def test_ctrl_c_keeps_finished_runs_and_resume_completes(tmp_path: Path, toy_pat
     _, alive = psutil.wait_procs(children, timeout=15)
     assert alive == []
     done = read_rows(out / "runs.jsonl")
-    assert 1 <= len(done) < 4
+    assert 1 <= len(done) < RUNS
     assert (out / "results.csv").read_text().count("\n") == len(done) + 1
     first = (out / "runs.jsonl").read_text()
 
@@ -71,6 +74,6 @@ def test_ctrl_c_keeps_finished_runs_and_resume_completes(tmp_path: Path, toy_pat
     assert again.returncode == 0, again.stderr
     assert (out / "runs.jsonl").read_text().startswith(first)
     rows = read_rows(out / "runs.jsonl")
-    assert sorted(rows) == list(range(4)) and all(r["status"] == "ok" for r in rows.values())
-    assert (out / "runs.jsonl").read_text().count("\n") == 4   # nothing flown twice
+    assert sorted(rows) == list(range(RUNS)) and all(r["status"] == "ok" for r in rows.values())
+    assert (out / "runs.jsonl").read_text().count("\n") == RUNS   # nothing flown twice
     assert "results:" in again.stdout
