@@ -28,6 +28,10 @@ dispersions:
 """
 
 
+def _sigint_default() -> None:
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _cli(args: list[str]) -> list[str]:
     return [sys.executable, "-m", "hybrid_sitl.cli", "montecarlo", *args]
 
@@ -41,8 +45,11 @@ def test_ctrl_c_keeps_finished_runs_and_resume_completes(tmp_path: Path, toy_pat
             "--out", str(out)]
     env = {**os.environ, "PYTHONPATH": os.pathsep.join(
         p for p in (str(REPO / "nodes"), os.environ.get("PYTHONPATH")) if p)}
+    # as from a terminal: SIGINT at its default (a test runner started in the background,
+    # as CI may start it, passes SIGINT down ignored, and Python then keeps ignoring it)
     proc = subprocess.Popen(_cli(args), env=env, stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True, start_new_session=True)
+                            stderr=subprocess.PIPE, text=True, start_new_session=True,
+                            preexec_fn=_sigint_default)
     try:
         log = out / "runs.jsonl"
         deadline = time.monotonic() + 90.0
