@@ -21,7 +21,7 @@ from pathlib import Path
 from typing import Any
 
 from hybrid_sitl.engine import batch
-from hybrid_sitl.params import load_yaml
+from hybrid_sitl.scenario import load_data
 
 REPO = Path(__file__).resolve().parents[1]
 CASES = ("case1", "case2", "case3", "case4", "sub1n")
@@ -74,7 +74,7 @@ def main(names: list[str]) -> None:
     print(f"USU attitude cases, batch engine (budget: all five in about {BUDGET_S:g} s)")
     total = 0.0
     for name in names or CASES:
-        sc = load_yaml(REPO / "params" / f"usu_acs_{name}.yaml")
+        sc = load_data(REPO / "params" / f"usu_acs_{name}.yaml")   # paths: the file's
         wall, cpu, parts, steps = timed_run(sc)
         total += cpu
         report(name, wall, cpu, parts, steps)

@@ -9,10 +9,10 @@ The throughput campaign is the Stanford flight with its shipped dispersions
 the bench takes minutes, not hours); the same ``--runs`` samples on 1 and on 2 workers, on
 a loopback LocalCluster, timed from submission to the last row, after every worker has
 flown one short warm-up run (imports, CoolProp, the CEA table): start-up is not
-throughput. The machine's load average is printed with the figures: other work on the two
-cores lowers the ratio.
+throughput; 16 runs (8 a worker) keep the last round's imbalance small. The machine's load
+average is printed with the figures: other work on the two cores lowers the ratio.
 
-Run: ``PYTHONPATH=nodes python bench/campaign.py [--runs 8] [--no-full-flights]
+Run: ``PYTHONPATH=nodes python bench/campaign.py [--runs 16] [--no-full-flights]
 [--no-rocketpy]``.
 """
 
@@ -76,7 +76,7 @@ def rocketpy_ratio() -> tuple[float, float]:
 def main() -> None:
     """Measure and print (module docstring)."""
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--runs", type=int, default=8)
+    p.add_argument("--runs", type=int, default=16)
     p.add_argument("--no-full-flights", action="store_true")
     p.add_argument("--no-rocketpy", action="store_true")
     args = p.parse_args()

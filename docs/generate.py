@@ -66,9 +66,11 @@ def validation() -> None:
 
 def _flight_rows(name: str) -> list[tuple[str, str, str]]:
     sys.path.insert(0, str(REPO / "nodes"))
+    from hybrid_sitl import notices
     from hybrid_sitl.engine.batch import run_batch
     from hybrid_sitl.scenario import load_data
 
+    notices.install("docs")   # model warnings as the CLI shows them: one line each
     s = run_batch(load_data(REPO / "params" / f"{name}.yaml"), scenario_name=name).summary
     events = {e["name"]: e for e in s["events"]}
     rows = [("apogee (truth, above the pad)", f"{s['apogee_m']:.1f} m", ""),
@@ -112,7 +114,7 @@ def performance() -> None:
         res = subprocess.run([sys.executable, str(REPO / "bench" / script), *args],
                              env=_env(), capture_output=True, text=True, timeout=3600)
         took = time.perf_counter() - t0
-        out = res.stdout.strip() or res.stderr.strip()[-2000:]
+        out = res.stdout.strip("\n").rstrip() or res.stderr.strip()[-2000:]
         status = "" if res.returncode == 0 else f" (exit {res.returncode})"
         parts.append(f"### `bench/{script}`: {what}{status}\n\n({took:.0f} s)\n\n```\n{out}\n```")
         print(f"{script}: {took:.0f} s{status}", flush=True)
