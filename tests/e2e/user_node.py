@@ -5,7 +5,7 @@ from __future__ import annotations
 import subprocess
 from pathlib import Path
 
-from conftest_graph import cli
+from conftest_graph import cli, stop_user_node
 
 
 def run_with_user_node(script: Path, scenario: Path, env: dict[str, str],
@@ -22,6 +22,5 @@ def run_with_user_node(script: Path, scenario: Path, env: dict[str, str],
         try:
             res = cli(["run", str(scenario), *run_args], env, timeout=timeout)
         finally:
-            node.terminate()
-            node.wait(timeout=30)
+            stop_user_node(node)
     return res, log_path.read_text()

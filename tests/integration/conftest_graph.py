@@ -89,6 +89,22 @@ def cli_popen(args: list[str], env: dict[str, str]) -> subprocess.Popen:
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
 
 
+def stop_user_node(proc: subprocess.Popen, grace_s: float = 10.0) -> int:
+    """Stop a user's rclpy node as a launcher does: SIGINT, then SIGTERM, then SIGKILL,
+    ``grace_s`` apart; its exit code. rclpy (Jazzy) can lose the first signal that lands
+    while its executor rebuilds a wait set: the node then sleeps in rcl_wait and a second
+    signal ends it (seen once in about ten suite runs)."""
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        if proc.poll() is None:
+            proc.send_signal(sig)
+        try:
+            return proc.wait(timeout=grace_s)
+        except subprocess.TimeoutExpired:
+            continue
+    proc.kill()
+    return proc.wait(timeout=grace_s)
+
+
 def assert_no_orphans(tag: str, timeout_s: float = 10.0) -> None:
     """Every process of the run has gone (waits a little for exits in flight)."""
     deadline = time.monotonic() + timeout_s

@@ -22,7 +22,6 @@ from __future__ import annotations
 
 import json
 import shutil
-import signal
 import subprocess
 import sys
 from collections import defaultdict
@@ -36,7 +35,7 @@ from hybrid_sitl.io import cdr
 from hybrid_sitl.io.bags import read_bag, read_raw
 
 from cli_checks import corrupt_chunk
-from conftest_graph import DATA, REPO, assert_no_orphans, cli, make_graph_env
+from conftest_graph import DATA, REPO, assert_no_orphans, cli, make_graph_env, stop_user_node
 
 TOY = DATA / "toy.yaml"
 PHOENIX = REPO / "params" / "phoenix_1a_flight.yaml"
@@ -195,8 +194,7 @@ def test_replay_into_our_flight_computer_node_over_dds(phoenix_bag: Path, env: d
                    "/flight_computer", "--json", str(tmp_path / "cmp.json"), "--record",
                    str(out)], env, timeout=180)
     finally:
-        node.send_signal(signal.SIGINT)
-        node.wait(timeout=30)
+        stop_user_node(node)
     assert res.returncode == 0, res.stdout + res.stderr
     assert "result: identical" in res.stdout
     cmp = json.loads((tmp_path / "cmp.json").read_text())

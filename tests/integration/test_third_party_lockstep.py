@@ -14,7 +14,7 @@ from pathlib import Path
 from hybrid_sitl import topics
 from hybrid_sitl.io import read_bag
 
-from conftest_graph import DATA, assert_no_orphans, cli
+from conftest_graph import DATA, assert_no_orphans, cli, stop_user_node
 
 ARGS = ["--without", "toy_fc", "--participant", "/late_fc", "--no-report"]
 
@@ -28,8 +28,7 @@ def fly(tmp_path: Path, env: dict, mode: str, name: str, *extra: str
         res = cli(["run", str(DATA / "toy.yaml"), *ARGS, "--record", str(bag),
                    "--summary-json", str(summary), *extra], env, timeout=120)
     finally:
-        fc.terminate()
-        fc.wait(timeout=30)
+        stop_user_node(fc)
     assert_no_orphans(env["HYBRID_SITL_TEST_TAG"])
     return res, bag, summary
 
