@@ -63,3 +63,33 @@ def progress_printer() -> Any:
             sys.stdout.write(f"\r  sim t = {t_s:8.2f} s   real-time factor {rtf:.1f}x\033[K")
         sys.stdout.flush()
     return show
+
+
+# -- MAVLink options (run and replay) ------------------------------------------------------
+def add_mavlink_signing(parser: Any) -> None:
+    """``--mavlink-key FILE | --mavlink-passphrase TEXT`` on a command with ``--mavlink``."""
+    key = parser.add_mutually_exclusive_group()
+    key.add_argument("--mavlink-key", type=Path, metavar="FILE",
+                     help="sign MAVLink with this 32-byte key; unsigned commands are dropped")
+    key.add_argument("--mavlink-passphrase", metavar="TEXT",
+                     help="sign MAVLink with sha256(TEXT), as MAVProxy's 'signing key TEXT'")
+
+
+def mavlink_key(args: Any) -> bytes | None:
+    """Check ``--mavlink`` and its signing options before anything starts (a bad URL, a
+    port in use, a bad key: ScenarioError, one line); the signing key, or None. Signing
+    options without ``--mavlink`` are an error; no ``--mavlink``: None."""
+    from hybrid_sitl.params import ScenarioError
+
+    if args.mavlink is None:
+        if args.mavlink_key is not None or args.mavlink_passphrase is not None:
+            raise ScenarioError("--mavlink-key/--mavlink-passphrase: need --mavlink")
+        return None
+    from hybrid_sitl.io.mavlink_launch import check_options
+    from hybrid_sitl.io.mavlink_link import LinkError
+    from hybrid_sitl.io.mavlink_signing import SigningError
+
+    try:
+        return check_options(args.mavlink, args.mavlink_key, args.mavlink_passphrase)
+    except (LinkError, SigningError) as exc:
+        raise ScenarioError(str(exc)) from None

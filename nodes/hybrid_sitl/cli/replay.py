@@ -22,7 +22,6 @@ bag without the topics a replay-into needs, a bad --set: one line, exit 2.
 from __future__ import annotations
 
 import argparse
-import importlib.util
 import json
 import math
 import shutil
@@ -35,10 +34,9 @@ from typing import Any
 import yaml
 
 from hybrid_sitl import exit_codes
-from hybrid_sitl.cli.common import progress_printer
+from hybrid_sitl.cli.common import add_mavlink_signing, mavlink_key, progress_printer
 from hybrid_sitl.params import ScenarioError
 
-MAVLINK_MODULE = "hybrid_sitl.nodes.mavlink_bridge"
 _INTO_ONLY = ("component", "scenario", "set", "tolerance", "record", "json")
 
 
@@ -61,11 +59,7 @@ def register(sub: Any) -> None:
     r.add_argument("--mavlink", metavar="URL",
                    help="also serve the replayed flight to a ground station over MAVLink 2 "
                         "(tlog: BAG.replay.tlog)")
-    key = r.add_mutually_exclusive_group()
-    key.add_argument("--mavlink-key", type=Path, metavar="FILE",
-                     help="sign MAVLink with this 32-byte key")
-    key.add_argument("--mavlink-passphrase", metavar="TEXT",
-                     help="sign MAVLink with sha256(TEXT), as MAVProxy's 'signing key TEXT'")
+    add_mavlink_signing(r)
     r.add_argument("--into", metavar="NODE",
                    help="re-run NODE (flight_computer, ...) on the recorded inputs and "
                         "compare its outputs with the recorded ones")
@@ -93,9 +87,6 @@ def _check_args(args: argparse.Namespace) -> None:
         raise ScenarioError(f"--rate {args.rate}: must be in [0, 1000]")
     if args.start is not None and args.end is not None and args.start > args.end:
         raise ScenarioError(f"--start {args.start} is after --end {args.end}")
-    if args.mavlink is None and (args.mavlink_key is not None
-                                 or args.mavlink_passphrase is not None):
-        raise ScenarioError("--mavlink-key/--mavlink-passphrase: need --mavlink")
     args.participant = [n if n.startswith("/") else f"/{n}" for n in args.participant]
     args.wait_for = [n if n.startswith("/") else f"/{n}" for n in args.wait_for]
     if args.into is None:
@@ -129,6 +120,7 @@ def cmd_replay(args: argparse.Namespace) -> int:
     from hybrid_sitl.io.bags import BagError
 
     _check_args(args)
+    args.mavlink_signing_key = mavlink_key(args)   # URL, port and key: before anything starts
     try:
         if args.into is not None:
             return _replay_into(args)
@@ -141,25 +133,16 @@ def cmd_replay(args: argparse.Namespace) -> int:
 def mavlink_command(args: argparse.Namespace, tmp: Path) -> list[str]:
     """The MAVLink bridge's command line next to the player: it works from the player's
     /clock and topics; its pad site comes from the scenario recorded in the bag, its tlog is
-    ``BAG.replay.tlog`` (the run's own BAG.tlog stays as it was). URL, port and key are
-    checked here (one line, exit 2) before anything starts."""
-    url = args.mavlink
-    if importlib.util.find_spec(MAVLINK_MODULE) is None:
-        raise ScenarioError(f"--mavlink {url}: the MAVLink bridge ({MAVLINK_MODULE}) is not "
-                            "in this installation")
+    ``BAG.replay.tlog`` (the run's own BAG.tlog stays as it was). URL, port and key were
+    checked by :func:`cmd_replay` (one line, exit 2) before anything starts."""
     from hybrid_sitl.io import mavlink_launch
     from hybrid_sitl.io.bags.metadata import SCENARIO_YAML, bag_info
-    from hybrid_sitl.io.mavlink_link import LinkError
-    from hybrid_sitl.io.mavlink_signing import SigningError
 
-    try:
-        key = mavlink_launch.check_options(url, args.mavlink_key, args.mavlink_passphrase)
-    except (LinkError, SigningError) as exc:
-        raise ScenarioError(str(exc)) from None
+    key = args.mavlink_signing_key
     text = bag_info(args.path).custom_data.get(SCENARIO_YAML, "")
     scenario = yaml.safe_load(text) if text else None
     key_file = mavlink_launch.write_key(key, tmp) if key else ""
-    return mavlink_launch.bridge_command(url, tlog=f"{args.path}.replay",
+    return mavlink_launch.bridge_command(args.mavlink, tlog=f"{args.path}.replay",
                                          scenario=scenario if isinstance(scenario, dict)
                                          else None, key_file=key_file)
 

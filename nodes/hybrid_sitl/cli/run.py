@@ -10,7 +10,13 @@ import tempfile
 from pathlib import Path
 from typing import Any
 
-from hybrid_sitl.cli.common import default_bag, print_summary, progress_printer
+from hybrid_sitl.cli.common import (
+    add_mavlink_signing,
+    default_bag,
+    mavlink_key,
+    print_summary,
+    progress_printer,
+)
 from hybrid_sitl.params import ScenarioError
 
 
@@ -177,32 +183,20 @@ def _register_mavlink(r: Any) -> None:
                    help=f"serve the run to a ground station over MAVLink 2 (default URL "
                         f"{DEFAULT_URL}; {', '.join(URL_FORMS)}); a .tlog per connection "
                         "next to the bag (graph engine)")
-    key = r.add_mutually_exclusive_group()
-    key.add_argument("--mavlink-key", type=Path, metavar="FILE",
-                     help="sign MAVLink with this 32-byte key; unsigned commands are dropped")
-    key.add_argument("--mavlink-passphrase", metavar="TEXT",
-                     help="sign MAVLink with sha256(TEXT), as MAVProxy's 'signing key TEXT'")
+    add_mavlink_signing(r)
 
 
 def _mavlink_options(args: argparse.Namespace) -> Any:
     """The bridge's options, checked now (bad URL, port in use, bad key: exit 2); a
     function of the bag path, or None without ``--mavlink``."""
-    if args.mavlink is None:
-        if args.mavlink_key is not None or args.mavlink_passphrase is not None:
-            raise ScenarioError("--mavlink-key/--mavlink-passphrase: need --mavlink")
-        return None
-    if args.engine == "batch":
+    if args.mavlink is not None and args.engine == "batch":
         raise ScenarioError("--mavlink: the batch engine has no ROS graph to serve; "
                             "use --engine graph")
+    key = mavlink_key(args)
+    if args.mavlink is None:
+        return None
     from hybrid_sitl.engine.launcher import MavlinkOptions
-    from hybrid_sitl.io.mavlink_launch import check_options
-    from hybrid_sitl.io.mavlink_link import LinkError
-    from hybrid_sitl.io.mavlink_signing import SigningError
 
-    try:
-        key = check_options(args.mavlink, args.mavlink_key, args.mavlink_passphrase)
-    except (LinkError, SigningError) as exc:
-        raise ScenarioError(str(exc)) from None
     # With --no-record the bag is temporary: the .tlog goes where the bag would have gone.
     fixed = None if not args.no_record else default_bag(args.scenario)
     return lambda bag: MavlinkOptions(args.mavlink, fixed or bag, key)

@@ -25,7 +25,7 @@ Publishes
   each sample stamped at its own time, several a step when the rate is above the bus
   rate): models/pressure_transducer.py (second-order lag, bias, seeded Gaussian noise
   ``noise_std_pa``) on the chamber pressure interpolated between the motor's substeps.
-Parameters (``Motor.Params``)
+Parameters (``Motor.Params``: ``components/motor_params.py``)
 - ``mode``: ``chamber`` (physics) or ``thrust_curve`` (``thrust_curve.file`` .eng/.csv; no
   oxidiser model: it draws nothing and the feed, if any, computes its own flow).
 - ``grain`` (models/grain.py), ``nozzle`` (models/nozzle.py), ``chamber``
@@ -48,9 +48,8 @@ integrated and the cold flow through it is drawn in closed form.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, ClassVar, Literal
+from typing import Any, ClassVar
 
 from hybrid_sitl import topics
 from hybrid_sitl.components.base import (
@@ -62,125 +61,28 @@ from hybrid_sitl.components.base import (
     header,
 )
 from hybrid_sitl.components.feed_link import OutletReader
+from hybrid_sitl.components.motor_params import (
+    AcsBankParams,
+    MotorParams,
+    ThermoParams,
+    ThrustCurveParams,
+    build_table,
+)
 from hybrid_sitl.models import acs_thruster as acs
 from hybrid_sitl.models import chamber as chamber_model
 from hybrid_sitl.models import grain as grain_model
 from hybrid_sitl.models import ignition as ign
 from hybrid_sitl.models import nozzle as nozzle_model
 from hybrid_sitl.models import pressure_transducer as pt
-from hybrid_sitl.models import propellants, thermochem
+from hybrid_sitl.models import thermochem
 from hybrid_sitl.models import thrust_curve as curve_model
 from hybrid_sitl.models import valve as valve_model
-from hybrid_sitl.models.errors import ParameterError, require, require_positive
+from hybrid_sitl.models.errors import ParameterError
 from hybrid_sitl.models.injector import NO_FLOW, FlowLaw, InjectorInflow, upstream_mass_flow
 from hybrid_sitl.timebase import ns_to_s
 
 __all__ = ["Motor", "MotorParams", "ThermoParams", "ThrustCurveParams", "AcsBankParams",
            "build_table"]
-
-SEA_LEVEL_PA = 101325.0
-
-
-@dataclass(frozen=True, slots=True)
-class ThermoParams:
-    """Where the gas properties come from."""
-
-    source: Literal["cea", "table"] = "cea"
-    propellant: str = "n2o_paraffin"
-    nozzle_flow: thermochem.NozzleFlow = "equilibrium"
-    of_min: float = 0.5
-    of_max: float = 15.0
-    of_points: int = 59
-    pc_min_pa: float = 0.05e5
-    pc_max_pa: float = 100.0e5
-    pc_points: int = 15
-    table_of_ratio: tuple[float, ...] = ()
-    table_c_star_m_s: tuple[float, ...] = ()
-    table_gamma: tuple[float, ...] = ()
-    table_molar_mass_kg_mol: float = 0.023
-
-    def __post_init__(self) -> None:
-        if self.source == "cea":
-            propellants.pair(self.propellant)
-        else:
-            require(len(self.table_of_ratio) >= 4, "table_of_ratio", self.table_of_ratio,
-                    "needs at least 4 points with source 'table'")
-            try:
-                thermochem.CstarGammaTable(self.table_of_ratio, self.table_c_star_m_s,
-                                           self.table_gamma, self.table_molar_mass_kg_mol)
-            except ParameterError as exc:
-                name = exc.param if exc.param.startswith("table_") else f"table_{exc.param}"
-                raise ParameterError(name, exc.value, exc.allowed) from None
-
-    def grid(self) -> thermochem.GridSpec:
-        return thermochem.GridSpec(self.of_min, self.of_max, self.of_points, self.pc_min_pa,
-                                   self.pc_max_pa, self.pc_points)
-
-
-@dataclass(frozen=True, slots=True)
-class ThrustCurveParams:
-    """Thrust-curve mode: the curve file and (for CSV) its propellant mass."""
-
-    file: str = ""
-    propellant_mass_kg: float = 0.0
-
-
-@dataclass(frozen=True, slots=True)
-class AcsBankParams:
-    """``count`` identical ACS thrusters (0: none, an empty state is still published)."""
-
-    count: int = 0
-    thruster: acs.ThrusterParams = field(default_factory=acs.ThrusterParams)
-
-    def __post_init__(self) -> None:
-        require(0 <= self.count <= 32, "count", self.count, "must be in [0, 32]")
-
-
-@dataclass(frozen=True, slots=True)
-class MotorParams:
-    """All motor parameters (``ros__parameters`` of the motor node)."""
-
-    mode: Literal["chamber", "thrust_curve"] = "chamber"
-    grain: grain_model.GrainParams | None = None
-    nozzle: nozzle_model.NozzleParams | None = None
-    chamber: chamber_model.ChamberParams = field(default_factory=chamber_model.ChamberParams)
-    ignition: ign.GrainIgnitionParams = field(default_factory=ign.GrainIgnitionParams)
-    thermo: ThermoParams = field(default_factory=ThermoParams)
-    thrust_curve: ThrustCurveParams = field(default_factory=ThrustCurveParams)
-    acs: AcsBankParams = field(default_factory=AcsBankParams)
-    chamber_pressure_sensor: pt.TransducerParams = field(default_factory=pt.TransducerParams)
-    default_ambient_pressure_pa: float = SEA_LEVEL_PA
-    max_substep_s: float = 2.0e-2
-    min_substep_s: float = 1.0e-5
-    substep_tolerance: float = 2.0e-4
-    step_s: float = 0.005
-
-    def __post_init__(self) -> None:
-        require_positive("step_s", self.step_s)
-        require(1e-6 <= self.max_substep_s <= 0.1, "max_substep_s", self.max_substep_s,
-                "must be in [1e-6, 0.1]")
-        require(1e-7 <= self.min_substep_s <= self.max_substep_s, "min_substep_s",
-                self.min_substep_s, "must be in [1e-7, max_substep_s]")
-        require(0.0 <= self.substep_tolerance <= 0.1, "substep_tolerance",
-                self.substep_tolerance, "must be in [0, 0.1] (0: fixed substeps)")
-        require_positive("default_ambient_pressure_pa", self.default_ambient_pressure_pa)
-        if self.mode == "chamber":
-            require(self.grain is not None, "grain", None, "required in chamber mode")
-            require(self.nozzle is not None, "nozzle", None, "required in chamber mode")
-        else:
-            require(bool(self.thrust_curve.file), "thrust_curve.file", self.thrust_curve.file,
-                    "required in thrust_curve mode")
-
-
-def build_table(params: MotorParams) -> thermochem.ThermoTable:
-    """The thermochemistry table the motor uses (CEA, cached on disk, or the user table)."""
-    th = params.thermo
-    if th.source == "table":
-        return thermochem.CstarGammaTable(th.table_of_ratio, th.table_c_star_m_s,
-                                          th.table_gamma, th.table_molar_mass_kg_mol)
-    assert params.nozzle is not None
-    return thermochem.build_cea_table(propellants.pair(th.propellant),
-                                      params.nozzle.expansion_ratio, th.nozzle_flow, th.grid())
 
 
 class Motor(Component):

@@ -19,7 +19,7 @@ Publishes:
   the N2O and helium drawn [kg] that the feed removes (``feed_coupled``).
 - ``/acs/thruster_state`` (hybrid_msgs/ThrusterState, every step): thrust per thruster [N].
 - ``/sensors/chamber_pressure`` (sensor_msgs/FluidPressure [Pa], at the transducer rate).
-Parameters (section ``motor``; full list with ranges in ``components.motor.MotorParams``):
+Parameters (section ``motor``; full list with ranges in ``components.motor_params.MotorParams``):
 ``mode`` (chamber model or thrust curve), ``propellant`` (CEA pair) or a user c*/gamma
 table, ``grain.*`` (ports, port diameter [m], outer diameter [m], length [m], density
 [kg/m3], regression a [SI], n [1], initial fuel mass [kg]), ``nozzle.*`` (throat diameter
